@@ -11,10 +11,14 @@
 //!
 //! A node the parser could not complete is left out of the tree (the error is in the
 //! diagnostics), so every field here is present when its node is.
+//!
+//! Lists that are short in real files (arguments, terms, flags, bounds, …) are [`SmallVec`]s
+//! holding their usual length inline: parsing is dominated by allocation otherwise.
 
 use crate::diagnostic::Span;
 pub use compact_str::CompactString;
 use serde::Serialize;
+pub use smallvec::SmallVec;
 
 /// A whole file: `domain [problem] | problem`.
 #[derive(Debug, Clone, PartialEq, Eq, Serialize)]
@@ -184,7 +188,7 @@ pub struct FlagList {
     /// `<` through `>`.
     pub span: Span,
     /// The flags in order.
-    pub flags: Vec<Flag>,
+    pub flags: SmallVec<[Flag; 1]>,
 }
 
 impl FlagList {
@@ -340,7 +344,7 @@ pub struct ValueSignature {
     /// The value's name.
     pub name: Ident,
     /// Parameter type names, in order.
-    pub param_types: Vec<Ident>,
+    pub param_types: SmallVec<[Ident; 2]>,
 }
 
 /// `VALUE [<flags>] V(?p, …) [dmin, dmax] [MEETS { … }]`
@@ -412,7 +416,7 @@ pub struct Decision {
     /// `(` through `)`.
     pub parens: Span,
     /// Arguments in order.
-    pub args: Vec<Arg>,
+    pub args: SmallVec<[Arg; 2]>,
 }
 
 /// The resource activity a decision names, if it is one.
@@ -478,7 +482,7 @@ pub struct Component {
     /// The component's name.
     pub name: Ident,
     /// Timelines in order (the corpus always has one).
-    pub timelines: Vec<Timeline>,
+    pub timelines: SmallVec<[Timeline; 1]>,
     /// The component type's name after `:`.
     pub type_name: Ident,
 }
@@ -533,7 +537,7 @@ pub struct Timeline {
     /// The timeline's name.
     pub name: Ident,
     /// Tags in order (`uncontrollable`, `functional`, `trex_internal`, `!`, …).
-    pub tags: Vec<Flag>,
+    pub tags: SmallVec<[Flag; 1]>,
 }
 
 /// `SYNCHRONIZE Component.timeline { rule+ }`
@@ -615,7 +619,7 @@ pub struct AtClause {
     /// The `AT` keyword.
     pub kw: Span,
     /// The ranges as written.
-    pub ranges: Vec<Range>,
+    pub ranges: SmallVec<[Range; 3]>,
 }
 
 /// `[from] KEYWORD bounds* to` (without `;`). Without `from`, the relation starts at the
@@ -631,7 +635,7 @@ pub struct RelationStmt {
     /// The keyword's token.
     pub kind_span: Span,
     /// The bound ranges as written (their number is checked by lowering).
-    pub bounds: Vec<Range>,
+    pub bounds: SmallVec<[Range; 2]>,
     /// The right token's label.
     pub to: Ident,
 }
@@ -804,7 +808,7 @@ pub struct Expr {
     /// First through last term.
     pub span: Span,
     /// Terms in order.
-    pub terms: Vec<Term>,
+    pub terms: SmallVec<[Term; 2]>,
 }
 
 /// `[±] [coefficient *] atom`. Every term after the first has a sign (the `+`/`-` joining it).

@@ -137,23 +137,164 @@ pub mod codes {
     pub const UNTERMINATED_COMMENT: &str = "E0002";
 }
 
+/// Byte classes of the lexer's dispatch table.
+const SPACE: u8 = 1;
+const NAME_START: u8 = 2;
+const DIGIT: u8 = 3;
+const QUESTION: u8 = 4;
+const SLASH: u8 = 5;
+const CMP: u8 = 6;
+const SINGLE: u8 = 7;
+
+/// The class of every byte (0: starts no token).
+const CLASS: [u8; 256] = {
+    let mut t = [0u8; 256];
+    let mut b = 0;
+    while b < 256 {
+        let c = b as u8;
+        t[b] = match c {
+            b' ' | b'\t' | b'\n' | b'\r' | b'\x0c' => SPACE,
+            b'a'..=b'z' | b'A'..=b'Z' | b'_' => NAME_START,
+            b'0'..=b'9' => DIGIT,
+            b'?' => QUESTION,
+            b'/' => SLASH,
+            b'<' | b'>' | b'!' => CMP,
+            b'{' | b'}' | b'(' | b')' | b'[' | b']' | b',' | b';' | b':' | b'.' | b'=' | b'*'
+            | b'+' | b'-' => SINGLE,
+            _ => 0,
+        };
+        b += 1;
+    }
+    t
+};
+
+/// Whether a byte continues a name: `[A-Za-z0-9_@]`.
+const NAME_CHAR: [bool; 256] = {
+    let mut t = [false; 256];
+    let mut b = 0;
+    while b < 256 {
+        let c = b as u8;
+        t[b] = c.is_ascii_alphanumeric() || c == b'_' || c == b'@';
+        b += 1;
+    }
+    t
+};
+
 const fn is_name_start(b: u8) -> bool {
-    b.is_ascii_alphabetic() || b == b'_'
+    CLASS[b as usize] == NAME_START
 }
 
 const fn is_name_char(b: u8) -> bool {
-    b.is_ascii_alphanumeric() || b == b'_' || b == b'@'
+    NAME_CHAR[b as usize]
+}
+
+/// The end of the name (or `?variable`) whose characters continue at `i`: a `-` continues
+/// it only when followed by a character `continues` accepts.
+fn name_end(bytes: &[u8], mut i: usize, continues: fn(u8) -> bool) -> usize {
+    let n = bytes.len();
+    loop {
+        while i < n && is_name_char(bytes[i]) {
+            i += 1;
+        }
+        if i + 1 < n && bytes[i] == b'-' && continues(bytes[i + 1]) {
+            i += 2;
+        } else {
+            return i;
+        }
+    }
+}
+
+/// Keywords the parser dispatches on, recognized once per name token so the parser
+/// compares a byte instead of text.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum Keyword {
+    /// Not a keyword the parser looks for.
+    None,
+    Domain,
+    Problem,
+    TemporalModule,
+    ParType,
+    CompType,
+    Component,
+    Synchronize,
+    Value,
+    Inf,
+    At,
+    /// A relation keyword (`MEETS` is also the keyword of a value's successor block).
+    Relation(crate::ast::RelationKind),
+}
+
+impl Keyword {
+    /// The keyword a name is.
+    pub(crate) fn of(name: &str) -> Keyword {
+        // Keywords are upper case with `_` or `-`; most names fail this on their first bytes.
+        if !name
+            .bytes()
+            .all(|b| b.is_ascii_uppercase() || b == b'_' || b == b'-')
+        {
+            return Keyword::None;
+        }
+        match name {
+            "DOMAIN" => Keyword::Domain,
+            "PROBLEM" => Keyword::Problem,
+            "TEMPORAL_MODULE" => Keyword::TemporalModule,
+            "PAR_TYPE" => Keyword::ParType,
+            "COMP_TYPE" => Keyword::CompType,
+            "COMPONENT" => Keyword::Component,
+            "SYNCHRONIZE" => Keyword::Synchronize,
+            "VALUE" => Keyword::Value,
+            "INF" => Keyword::Inf,
+            "AT" => Keyword::At,
+            _ => crate::ast::RelationKind::from_keyword(name)
+                .map_or(Keyword::None, Keyword::Relation),
+        }
+    }
+}
+
+/// A token the grammar sees (no comment, no unknown character), with its keyword.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) struct GrammarToken {
+    pub(crate) kind: TokenKind,
+    pub(crate) keyword: Keyword,
+    pub(crate) span: Span,
 }
 
 /// Lex `text`. Appends lexical diagnostics to `diagnostics`.
 ///
 /// Texts longer than `u32::MAX` bytes are lexed up to that length only (spans are `u32`).
 pub fn lex(text: &str, diagnostics: &mut Vec<Diagnostic>) -> Vec<Token> {
+    let mut tokens = Vec::new();
+    lex_into::<false>(text, diagnostics, &mut tokens, &mut Vec::new());
+    tokens
+}
+
+/// [`lex`], also collecting the tokens the grammar sees (in one pass, for the parser).
+pub(crate) fn lex_for_parser(
+    text: &str,
+    diagnostics: &mut Vec<Diagnostic>,
+) -> (Vec<Token>, Vec<GrammarToken>) {
+    let mut tokens = Vec::new();
+    let mut grammar = Vec::new();
+    lex_into::<true>(text, diagnostics, &mut tokens, &mut grammar);
+    (tokens, grammar)
+}
+
+/// Lex into `tokens`, and into `grammar` when `GRAMMAR` (a constant, so the plain lexer
+/// pays nothing for it).
+fn lex_into<const GRAMMAR: bool>(
+    text: &str,
+    diagnostics: &mut Vec<Diagnostic>,
+    tokens: &mut Vec<Token>,
+    grammar: &mut Vec<GrammarToken>,
+) {
     let bytes = &text.as_bytes()[..text.len().min(u32::MAX as usize)];
     let n = bytes.len();
     // Real files have about one token per 3.5 bytes; reserving for one per 3 avoids
-    // regrowing (and copying) the vector on large inputs.
-    let mut tokens = Vec::with_capacity(n / 3 + 1);
+    // regrowing (and copying) the vectors on large inputs.
+    tokens.reserve(n / 3 + 1);
+    if GRAMMAR {
+        grammar.reserve(n / 3 + 1);
+    }
     // A byte-order mark, as some editors write, is not content.
     let mut i = if bytes.starts_with(BOM.as_bytes()) {
         BOM.len()
@@ -189,81 +330,62 @@ pub fn lex(text: &str, diagnostics: &mut Vec<Diagnostic>) -> Vec<Token> {
     while i < n {
         let b = bytes[i];
         let start = i;
-        let kind = match b {
-            b' ' | b'\t' | b'\n' | b'\r' | b'\x0c' => {
-                i += 1;
-                if unknown_start.is_some() {
-                    flush_unknown(unknown_start.take(), start, &mut tokens, diagnostics);
-                }
-                while i < n && matches!(bytes[i], b' ' | b'\t' | b'\n' | b'\r' | b'\x0c') {
-                    i += 1;
-                }
-                continue;
+        let class = CLASS[b as usize];
+        if class == SPACE {
+            if unknown_start.is_some() {
+                flush_unknown(unknown_start.take(), start, tokens, diagnostics);
             }
-            _ if is_name_start(b) => {
+            i += 1;
+            while i < n && CLASS[bytes[i] as usize] == SPACE {
                 i += 1;
-                loop {
-                    while i < n && is_name_char(bytes[i]) {
-                        i += 1;
-                    }
-                    if i + 1 < n && bytes[i] == b'-' && is_name_char(bytes[i + 1]) {
-                        i += 2;
-                    } else {
-                        break;
-                    }
-                }
+            }
+            continue;
+        }
+        let kind = match class {
+            NAME_START => {
+                i = name_end(bytes, i + 1, is_name_char);
                 TokenKind::Ident
             }
-            b'?' if i + 1 < n && is_name_start(bytes[i + 1]) => {
-                i += 2;
-                loop {
-                    while i < n && is_name_char(bytes[i]) {
-                        i += 1;
-                    }
-                    if i + 1 < n && bytes[i] == b'-' && is_name_start(bytes[i + 1]) {
-                        i += 2;
-                    } else {
-                        break;
-                    }
-                }
+            QUESTION if i + 1 < n && is_name_start(bytes[i + 1]) => {
+                i = name_end(bytes, i + 2, is_name_start);
                 TokenKind::Var
             }
-            b'0'..=b'9' => {
+            QUESTION => {
+                i += 1;
+                TokenKind::Question
+            }
+            DIGIT => {
+                i += 1;
                 while i < n && bytes[i].is_ascii_digit() {
                     i += 1;
                 }
                 TokenKind::Int
             }
-            b'/' if i + 1 < n && bytes[i + 1] == b'/' => {
-                while i < n && bytes[i] != b'\n' && bytes[i] != b'\r' {
-                    i += 1;
-                }
+            SLASH if i + 1 < n && bytes[i + 1] == b'/' => {
+                i += bytes[i..]
+                    .iter()
+                    .position(|&c| c == b'\n' || c == b'\r')
+                    .unwrap_or(n - i);
                 TokenKind::LineComment
             }
-            b'/' if i + 1 < n && bytes[i + 1] == b'*' => {
-                i += 2;
-                let mut closed = false;
-                while i < n {
-                    if bytes[i] == b'*' && i + 1 < n && bytes[i + 1] == b'/' {
-                        i += 2;
-                        closed = true;
-                        break;
+            SLASH if i + 1 < n && bytes[i + 1] == b'*' => {
+                match bytes[i + 2..].windows(2).position(|w| w == b"*/") {
+                    Some(k) => i += 2 + k + 2,
+                    None => {
+                        i = n;
+                        diagnostics.push(
+                            Diagnostic::error(
+                                codes::UNTERMINATED_COMMENT,
+                                "unterminated block comment",
+                                Span::new(start as u32, start as u32 + 2),
+                            )
+                            .with_label("this `/*` has no matching `*/`"),
+                        );
                     }
-                    i += 1;
-                }
-                if !closed {
-                    diagnostics.push(
-                        Diagnostic::error(
-                            codes::UNTERMINATED_COMMENT,
-                            "unterminated block comment",
-                            Span::new(start as u32, start as u32 + 2),
-                        )
-                        .with_label("this `/*` has no matching `*/`"),
-                    );
                 }
                 TokenKind::BlockComment
             }
-            b'<' | b'>' | b'!' => {
+            CMP => {
                 let eq = i + 1 < n && bytes[i + 1] == b'=';
                 i += 1 + usize::from(eq);
                 match (b, eq) {
@@ -275,50 +397,53 @@ pub fn lex(text: &str, diagnostics: &mut Vec<Diagnostic>) -> Vec<Token> {
                     (_, true) => TokenKind::Ne,
                 }
             }
-            _ => {
-                let single = match b {
-                    b'{' => Some(TokenKind::LBrace),
-                    b'}' => Some(TokenKind::RBrace),
-                    b'(' => Some(TokenKind::LParen),
-                    b')' => Some(TokenKind::RParen),
-                    b'[' => Some(TokenKind::LBracket),
-                    b']' => Some(TokenKind::RBracket),
-                    b',' => Some(TokenKind::Comma),
-                    b';' => Some(TokenKind::Semi),
-                    b':' => Some(TokenKind::Colon),
-                    b'.' => Some(TokenKind::Dot),
-                    b'=' => Some(TokenKind::Eq),
-                    b'?' => Some(TokenKind::Question),
-                    b'*' => Some(TokenKind::Star),
-                    b'+' => Some(TokenKind::Plus),
-                    b'-' => Some(TokenKind::Minus),
-                    _ => None,
-                };
-                match single {
-                    Some(k) => {
-                        i += 1;
-                        k
-                    }
-                    None => {
-                        // Unknown: advance one whole character and extend the pending run.
-                        let ch_len = text[i..].chars().next().map_or(1, char::len_utf8);
-                        i += ch_len;
-                        unknown_start.get_or_insert(start);
-                        continue;
-                    }
+            SINGLE => {
+                i += 1;
+                match b {
+                    b'{' => TokenKind::LBrace,
+                    b'}' => TokenKind::RBrace,
+                    b'(' => TokenKind::LParen,
+                    b')' => TokenKind::RParen,
+                    b'[' => TokenKind::LBracket,
+                    b']' => TokenKind::RBracket,
+                    b',' => TokenKind::Comma,
+                    b';' => TokenKind::Semi,
+                    b':' => TokenKind::Colon,
+                    b'.' => TokenKind::Dot,
+                    b'=' => TokenKind::Eq,
+                    b'*' => TokenKind::Star,
+                    b'+' => TokenKind::Plus,
+                    _ => TokenKind::Minus,
                 }
+            }
+            _ => {
+                // Unknown (a lone `/` included): advance one whole character and extend
+                // the pending run.
+                let ch_len = text[i..].chars().next().map_or(1, char::len_utf8);
+                i += ch_len;
+                unknown_start.get_or_insert(start);
+                continue;
             }
         };
         if unknown_start.is_some() {
-            flush_unknown(unknown_start.take(), start, &mut tokens, diagnostics);
+            flush_unknown(unknown_start.take(), start, tokens, diagnostics);
         }
-        tokens.push(Token {
-            kind,
-            span: Span::new(start as u32, i as u32),
-        });
+        let span = Span::new(start as u32, i as u32);
+        tokens.push(Token { kind, span });
+        if GRAMMAR && !kind.is_trivia() {
+            let keyword = if kind == TokenKind::Ident {
+                Keyword::of(&text[start..i])
+            } else {
+                Keyword::None
+            };
+            grammar.push(GrammarToken {
+                kind,
+                keyword,
+                span,
+            });
+        }
     }
-    flush_unknown(unknown_start.take(), n, &mut tokens, diagnostics);
-    tokens
+    flush_unknown(unknown_start.take(), n, tokens, diagnostics);
 }
 
 /// At most `max` characters of `s`, with `…` when cut.

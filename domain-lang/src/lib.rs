@@ -45,6 +45,7 @@
 //! ```
 pub mod ast;
 pub mod diagnostic;
+mod fxhash;
 pub mod lexer;
 pub mod lower;
 pub mod model;

@@ -68,7 +68,9 @@
 // A `Diagnostic` is large, but errors are the cold path and are pushed as they are.
 #![allow(clippy::result_large_err)]
 
-use std::collections::{HashMap, HashSet};
+use smallvec::SmallVec;
+
+use crate::fxhash::{FxHashMap as HashMap, FxHashSet as HashSet};
 use std::fmt;
 
 use crate::ast::{self, Atom, Literal, NumberValue, Statement};
@@ -448,7 +450,7 @@ impl Cx {
         let is_enum_var =
             |p: ParamTypeId| matches!(dom.param_types[p].kind, ParamTypeKind::Enumeration { .. });
         let mut any_enum = false;
-        let mut vars: Vec<(&ast::Var, P, ParamTypeId)> = Vec::new();
+        let mut vars: SmallVec<[(&ast::Var, P, ParamTypeId); 4]> = SmallVec::new();
         for t in c.lhs.terms.iter().chain(&c.rhs.terms) {
             match &t.atom {
                 Atom::Var(v) => {
@@ -475,7 +477,7 @@ impl Cx {
             return enum_constraint(dom, c, &vars).map(Some);
         }
         // Numeric: Σ lhs − Σ rhs op 0, accumulated in i128 (no overflow), checked at the end.
-        let mut coefs: Vec<(P, i128)> = Vec::new();
+        let mut coefs: SmallVec<[(P, i128); 4]> = SmallVec::new();
         let mut constant: i128 = 0;
         let mut vi = 0;
         for (side, expr) in [(1i128, &c.lhs), (-1i128, &c.rhs)] {
@@ -529,7 +531,7 @@ impl Cx {
                 }
             }
         }
-        coefs.retain(|&(_, k)| k != 0);
+        coefs.retain(|&mut (_, k)| k != 0);
         coefs.sort_by_key(|a| a.0);
         let rhs = -constant;
         let fits = |v: i128| v.abs() <= MAX_FINITE as i128;
@@ -974,7 +976,7 @@ impl DomainLowerer {
         DomainLowerer {
             cx: Cx::default(),
             dom: Domain::new(ast.name.text.to_string(), tm, ast.name.span),
-            param_type_names: HashMap::new(),
+            param_type_names: HashMap::default(),
         }
     }
 
@@ -1082,7 +1084,7 @@ impl DomainLowerer {
             },
             ast::ParTypeDef::Enumeration { values, .. } => {
                 let mut symbols: Vec<SymbolId> = Vec::new();
-                let mut spans: HashMap<&str, Span> = HashMap::new();
+                let mut spans: HashMap<&str, Span> = HashMap::default();
                 for v in values {
                     if let Some(&first) = spans.get(v.text.as_str()) {
                         self.cx.duplicate("symbol", v, first);
@@ -1133,7 +1135,7 @@ impl DomainLowerer {
                     }
                 };
                 let mut values = Vec::new();
-                let mut seen: HashMap<&str, Span> = HashMap::new();
+                let mut seen: HashMap<&str, Span> = HashMap::default();
                 for sig in &sv.signatures {
                     if let Some(&s) = seen.get(sig.name.text.as_str()) {
                         self.cx.duplicate("value", &sig.name, s);
@@ -1441,14 +1443,18 @@ impl DomainLowerer {
         m: &ast::MeetsBlock,
     ) -> Vec<Transition> {
         let ty = self.dom.values[v].component_type;
-        let from_params = self.dom.values[v].params.clone();
+        // Parameter types are copied (they are few) so that `self` stays free for reporting;
+        // the scratch lists here are inline for the usual sizes: this is the hot loop of
+        // lowering.
+        let from_params: SmallVec<[ParamTypeId; 4]> =
+            self.dom.values[v].params.iter().copied().collect();
         // Successors, with their variables.
         struct Succ<'a> {
             to: ValueId,
-            vars: Vec<(&'a ast::Var, u32)>,
+            vars: SmallVec<[(&'a ast::Var, u32); 4]>,
             t: Transition,
         }
-        let mut succs: Vec<Succ> = Vec::new();
+        let mut succs: SmallVec<[Succ; 4]> = SmallVec::new();
         for el in &m.elements {
             let ast::MeetsElement::Successor(d) = el else {
                 continue;
@@ -1470,7 +1476,8 @@ impl DomainLowerer {
                 self.cx.break_args(d);
                 continue;
             };
-            let to_params = self.dom.values[to].params.clone();
+            let to_params: SmallVec<[ParamTypeId; 4]> =
+                self.dom.values[to].params.iter().copied().collect();
             self.cx.arity(&d.name.text, to_params.len(), d);
             if d.args.len() != to_params.len() {
                 self.cx.break_args(d);
@@ -1481,7 +1488,7 @@ impl DomainLowerer {
                 constraints: Vec::new(),
                 span: d.span,
             };
-            let mut vars = Vec::new();
+            let mut vars: SmallVec<[(&ast::Var, u32); 4]> = SmallVec::new();
             for (j, a) in d.args.iter().enumerate() {
                 let p = TransitionParam::To(j as u32);
                 let ty_j = to_params[j];
@@ -1703,7 +1710,7 @@ impl DomainLowerer {
 
         // Targets.
         let mut targets: Vec<SyncTarget> = Vec::new();
-        let mut labels: HashMap<&str, (u32, Span)> = HashMap::new();
+        let mut labels: HashMap<&str, (u32, Span)> = HashMap::default();
         for st in &rule.statements {
             let Statement::Token(t) = st else { continue };
             if let Some(&(_, first)) = labels.get(t.label.text.as_str()) {
@@ -1887,7 +1894,7 @@ fn var_type_clash(dom: &Domain, v: &ast::Var, a: ParamTypeId, b: ParamTypeId) ->
     ))
 }
 
-fn constraint_vars(c: &ast::ParamConstraint) -> Vec<&ast::Var> {
+fn constraint_vars(c: &ast::ParamConstraint) -> SmallVec<[&ast::Var; 4]> {
     c.lhs
         .terms
         .iter()
@@ -1927,7 +1934,7 @@ impl<'d> ProblemLowerer<'d> {
                 temporal: Vec::new(),
                 span: ast.name.span,
             },
-            var_names: HashMap::new(),
+            var_names: HashMap::default(),
         }
     }
 
@@ -1946,7 +1953,7 @@ impl<'d> ProblemLowerer<'d> {
             );
             return;
         }
-        let mut labels: HashMap<&str, (ProblemTokenId, Span)> = HashMap::new();
+        let mut labels: HashMap<&str, (ProblemTokenId, Span)> = HashMap::default();
         for st in &ast.statements {
             let Statement::Token(t) = st else { continue };
             if let Some(&(_, first)) = labels.get(t.label.text.as_str()) {

@@ -13,7 +13,7 @@
 //!   its successor's parameters ([`TransitionParam`]), a synchronization's tokens' parameters
 //!   ([`SyncParam`]), or the problem's variables ([`ProblemVarId`]).
 
-use std::collections::HashMap;
+use crate::fxhash::FxHashMap;
 use std::fmt;
 use std::marker::PhantomData;
 use std::ops::{Index, IndexMut};
@@ -193,7 +193,7 @@ pub struct Domain {
     /// Span of the `DOMAIN` header.
     pub span: Span,
     #[serde(skip)]
-    pub(crate) sync_index: HashMap<(TimelineId, ValueId), SyncId>,
+    pub(crate) sync_index: FxHashMap<(TimelineId, ValueId), SyncId>,
     #[serde(skip)]
     pub(crate) names: NameIndex,
 }
@@ -201,10 +201,10 @@ pub struct Domain {
 /// Name lookups of a domain (built by lowering, in step with the vectors).
 #[derive(Clone, Debug, Default)]
 pub(crate) struct NameIndex {
-    pub(crate) component_types: HashMap<String, ComponentTypeId>,
-    pub(crate) components: HashMap<String, ComponentId>,
-    /// Per component type: value name → value.
-    pub(crate) values: Vec<HashMap<String, ValueId>>,
+    pub(crate) component_types: FxHashMap<String, ComponentTypeId>,
+    pub(crate) components: FxHashMap<String, ComponentId>,
+    /// Per component type: its values sorted by name, for binary search (no name copies).
+    pub(crate) values: Vec<Vec<ValueId>>,
 }
 
 /// The planning horizon and time resolution.
@@ -590,7 +590,7 @@ impl Domain {
             synchronizations: IdVec::new(),
             sync_rules: IdVec::new(),
             span,
-            sync_index: HashMap::new(),
+            sync_index: FxHashMap::default(),
             names: NameIndex::default(),
         }
     }
@@ -607,7 +607,11 @@ impl Domain {
 
     /// The value named `name` of component type `ty`.
     pub fn value_by_name(&self, ty: ComponentTypeId, name: &str) -> Option<ValueId> {
-        self.names.values.get(ty.index())?.get(name).copied()
+        let sorted = self.names.values.get(ty.index())?;
+        sorted
+            .binary_search_by(|&v| self.values[v].name.as_str().cmp(name))
+            .ok()
+            .map(|i| sorted[i])
     }
 
     /// The timeline `component.timeline`.
@@ -731,12 +735,9 @@ impl Domain {
 
     /// Register a component type (and its values) in the vectors and the name index.
     pub(crate) fn push_component_type(&mut self, t: ComponentType) -> ComponentTypeId {
-        let values = t
-            .values
-            .iter()
-            .map(|&v| (self.values[v].name.clone(), v))
-            .collect();
-        self.names.values.push(values);
+        let mut sorted = t.values.clone();
+        sorted.sort_unstable_by(|&a, &b| self.values[a].name.cmp(&self.values[b].name));
+        self.names.values.push(sorted);
         self.names.component_types.insert(
             t.name.clone(),
             ComponentTypeId::from_index(self.component_types.len()),

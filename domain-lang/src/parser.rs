@@ -26,7 +26,7 @@
 
 use crate::ast::*;
 use crate::diagnostic::{did_you_mean, Diagnostic, Severity, Span};
-use crate::lexer::{self, Token, TokenKind};
+use crate::lexer::{self, GrammarToken, Keyword, Token, TokenKind};
 
 /// Syntax diagnostic codes (see the module documentation).
 pub mod codes {
@@ -80,14 +80,8 @@ impl Parse {
 /// Parse a DDL.3 domain and/or PDL problem.
 pub fn parse(text: &str) -> Parse {
     let mut diagnostics = Vec::new();
-    let tokens = lexer::lex(text, &mut diagnostics);
+    let (tokens, toks) = lexer::lex_for_parser(text, &mut diagnostics);
     let end = text.len().min(u32::MAX as usize) as u32;
-    let mut toks = Vec::with_capacity(tokens.len());
-    toks.extend(
-        tokens
-            .iter()
-            .filter(|t| !t.kind.is_trivia() && t.kind != TokenKind::Unknown),
-    );
     let mut p = Parser {
         text,
         toks,
@@ -121,15 +115,18 @@ pub fn parse(text: &str) -> Parse {
 }
 
 /// Keywords that start a top-level or domain-level construct; recovery never skips them.
-const ITEM_KEYWORDS: [&str; 7] = [
-    "DOMAIN",
-    "PROBLEM",
-    "TEMPORAL_MODULE",
-    "PAR_TYPE",
-    "COMP_TYPE",
-    "COMPONENT",
-    "SYNCHRONIZE",
+const ITEM_KEYWORDS: [Keyword; 7] = [
+    Keyword::Domain,
+    Keyword::Problem,
+    Keyword::TemporalModule,
+    Keyword::ParType,
+    Keyword::CompType,
+    Keyword::Component,
+    Keyword::Synchronize,
 ];
+
+/// `MEETS` opens a value's successor block (and is a relation keyword).
+const MEETS: Keyword = Keyword::Relation(RelationKind::Meets);
 
 const DOMAIN_ITEM_KEYWORDS: [&str; 5] = [
     "TEMPORAL_MODULE",
@@ -161,7 +158,7 @@ struct Parser<'t> {
     text: &'t str,
     /// Tokens the grammar sees (no comments, no unknown characters: those are reported by
     /// the lexer).
-    toks: Vec<Token>,
+    toks: Vec<GrammarToken>,
     pos: usize,
     diags: Vec<Diagnostic>,
     eof: Span,
@@ -170,7 +167,7 @@ struct Parser<'t> {
 impl<'t> Parser<'t> {
     // ---- token access -------------------------------------------------------------------
 
-    fn nth(&self, k: usize) -> Option<Token> {
+    fn nth(&self, k: usize) -> Option<GrammarToken> {
         self.toks.get(self.pos + k).copied()
     }
 
@@ -186,16 +183,16 @@ impl<'t> Parser<'t> {
         self.nth(k).map_or("", |t| t.span.text(self.text))
     }
 
-    fn nth_is_kw(&self, k: usize, kw: &str) -> bool {
-        matches!(self.nth(k), Some(t) if t.kind == TokenKind::Ident && t.span.text(self.text) == kw)
+    fn nth_keyword(&self, k: usize) -> Keyword {
+        self.nth(k).map_or(Keyword::None, |t| t.keyword)
     }
 
-    fn at_kw(&self, kw: &str) -> bool {
-        self.nth_is_kw(0, kw)
+    fn at_kw(&self, kw: Keyword) -> bool {
+        self.nth_keyword(0) == kw
     }
 
-    fn at_any_kw(&self, kws: &[&str]) -> bool {
-        kws.iter().any(|k| self.at_kw(k))
+    fn at_any_kw(&self, kws: &[Keyword]) -> bool {
+        kws.contains(&self.nth_keyword(0))
     }
 
     /// Span of the current token, or the empty span at the end of the text.
@@ -212,7 +209,7 @@ impl<'t> Parser<'t> {
         }
     }
 
-    fn bump(&mut self) -> Token {
+    fn bump(&mut self) -> GrammarToken {
         let t = self.toks[self.pos];
         self.pos += 1;
         t
@@ -298,11 +295,11 @@ impl<'t> Parser<'t> {
         }
     }
 
-    fn expect_kw(&mut self, kw: &str) -> Option<Span> {
+    fn expect_kw(&mut self, kw: Keyword, text: &str) -> Option<Span> {
         if self.at_kw(kw) {
             Some(self.bump().span)
         } else {
-            self.err_expected(&format!("`{kw}`"));
+            self.err_expected(&format!("`{text}`"));
             None
         }
     }
@@ -347,7 +344,7 @@ impl<'t> Parser<'t> {
 
     /// Skip the rest of a construct that failed to parse, starting at token `start`: braces
     /// it opened before failing are closed first, so its body is skipped as a whole.
-    fn recover_from(&mut self, start: usize, stop: &[&str], semi: bool) {
+    fn recover_from(&mut self, start: usize, stop: &[Keyword], semi: bool) {
         let mut depth = 0usize;
         for t in &self.toks[start..self.pos] {
             match t.kind {
@@ -360,14 +357,14 @@ impl<'t> Parser<'t> {
     }
 
     /// Skip to a synchronization point at the current nesting level.
-    fn recover(&mut self, stop: &[&str], semi: bool) {
+    fn recover(&mut self, stop: &[Keyword], semi: bool) {
         self.skip(0, stop, semi);
     }
 
     /// Skip to a synchronization point: before `}` at nesting depth 0, before any item
     /// keyword (at any depth), before a `stop` keyword at depth 0, and, when `semi`, after a
     /// `;` at depth 0. Nested `{…}` are skipped with a counter.
-    fn skip(&mut self, mut depth: usize, stop: &[&str], semi: bool) {
+    fn skip(&mut self, mut depth: usize, stop: &[Keyword], semi: bool) {
         while let Some(t) = self.nth(0) {
             match t.kind {
                 TokenKind::LBrace => depth += 1,
@@ -399,7 +396,7 @@ impl<'t> Parser<'t> {
             self.err_expected("`DOMAIN` or `PROBLEM`");
         }
         while self.nth(0).is_some() {
-            if self.at_kw("DOMAIN") {
+            if self.at_kw(Keyword::Domain) {
                 let kw = self.cur_span();
                 let misplaced = if seen_problem {
                     Some("a `DOMAIN` must come before the `PROBLEM`")
@@ -418,7 +415,7 @@ impl<'t> Parser<'t> {
                 if misplaced.is_none() {
                     domain = d;
                 }
-            } else if self.at_kw("PROBLEM") {
+            } else if self.at_kw(Keyword::Problem) {
                 let kw = self.cur_span();
                 let dup = seen_problem;
                 if dup {
@@ -444,14 +441,17 @@ impl<'t> Parser<'t> {
                     let t = self.nth_text(0);
                     if let Some(s) = did_you_mean(t, ["DOMAIN", "PROBLEM"]) {
                         d = d.with_help(format!("did you mean `{s}`?"));
-                    } else if ITEM_KEYWORDS.contains(&t) {
+                    } else if ITEM_KEYWORDS.contains(&self.nth_keyword(0)) {
                         d = d.with_help("domain items must be inside `DOMAIN Name { … }`");
                     }
                 }
                 self.push(d);
                 // Skip to the next top-level keyword (reporting once, not per token).
                 self.bump();
-                while self.nth(0).is_some() && !self.at_kw("DOMAIN") && !self.at_kw("PROBLEM") {
+                while self.nth(0).is_some()
+                    && !self.at_kw(Keyword::Domain)
+                    && !self.at_kw(Keyword::Problem)
+                {
                     self.bump();
                 }
             }
@@ -475,7 +475,8 @@ impl<'t> Parser<'t> {
         };
         let mut items = Vec::new();
         loop {
-            if self.nth(0).is_none() || self.at_kw("DOMAIN") || self.at_kw("PROBLEM") {
+            if self.nth(0).is_none() || self.at_kw(Keyword::Domain) || self.at_kw(Keyword::Problem)
+            {
                 if let Some(open) = open {
                     self.close_brace(open, "the domain");
                 }
@@ -491,15 +492,15 @@ impl<'t> Parser<'t> {
                 continue;
             }
             let before = self.pos;
-            let item = if self.at_kw("TEMPORAL_MODULE") {
+            let item = if self.at_kw(Keyword::TemporalModule) {
                 self.temporal_module().map(DomainItem::TemporalModule)
-            } else if self.at_kw("PAR_TYPE") {
+            } else if self.at_kw(Keyword::ParType) {
                 self.par_type().map(DomainItem::ParType)
-            } else if self.at_kw("COMP_TYPE") {
+            } else if self.at_kw(Keyword::CompType) {
                 self.comp_type().map(DomainItem::CompType)
-            } else if self.at_kw("COMPONENT") {
+            } else if self.at_kw(Keyword::Component) {
                 self.component().map(DomainItem::Component)
-            } else if self.at_kw("SYNCHRONIZE") {
+            } else if self.at_kw(Keyword::Synchronize) {
                 self.synchronize().map(DomainItem::Synchronize)
             } else {
                 let mut d = self.expected_diag(
@@ -709,7 +710,7 @@ impl<'t> Parser<'t> {
                 break;
             }
             let before = self.pos;
-            let v = if self.at_kw("VALUE") {
+            let v = if self.at_kw(Keyword::Value) {
                 self.value_decl()
             } else {
                 self.err_expected("`VALUE` or `}`");
@@ -718,7 +719,7 @@ impl<'t> Parser<'t> {
             match v {
                 Some(v) => values.push(v),
                 None => {
-                    self.recover_from(before, &["VALUE"], false);
+                    self.recover_from(before, &[Keyword::Value], false);
                     if self.pos == before {
                         self.bump();
                     }
@@ -736,7 +737,7 @@ impl<'t> Parser<'t> {
     fn value_signature(&mut self) -> Option<ValueSignature> {
         let name = self.expect_ident("a value name")?;
         self.expect(TokenKind::LParen, "`(`")?;
-        let mut param_types = Vec::new();
+        let mut param_types = SmallVec::new();
         if !self.at(TokenKind::RParen) {
             param_types.push(self.expect_ident("a parameter type name")?);
             while self.eat(TokenKind::Comma).is_some() {
@@ -763,7 +764,7 @@ impl<'t> Parser<'t> {
             return None;
         }
         let duration = self.range()?;
-        let meets = if self.at_kw("MEETS") {
+        let meets = if self.at_kw(MEETS) {
             Some(self.meets_block()?)
         } else {
             None
@@ -782,7 +783,8 @@ impl<'t> Parser<'t> {
         let open = self.expect(TokenKind::LBrace, "`{`")?;
         let mut elements = Vec::new();
         loop {
-            if self.nth(0).is_none() || self.at_any_kw(&ITEM_KEYWORDS) || self.at_kw("VALUE") {
+            if self.nth(0).is_none() || self.at_any_kw(&ITEM_KEYWORDS) || self.at_kw(Keyword::Value)
+            {
                 self.close_brace(open, "the `MEETS` block");
                 break;
             }
@@ -805,7 +807,7 @@ impl<'t> Parser<'t> {
                     self.end_semi("the element");
                 }
                 None => {
-                    self.recover_from(before, &["VALUE"], true);
+                    self.recover_from(before, &[Keyword::Value], true);
                     if self.pos == before {
                         self.bump();
                     }
@@ -823,7 +825,7 @@ impl<'t> Parser<'t> {
         let kw = self.bump().span;
         let name = self.expect_ident("the component's name")?;
         let open = self.expect(TokenKind::LBrace, "`{`")?;
-        let mut timelines = Vec::new();
+        let mut timelines = SmallVec::new();
         while self.at(TokenKind::Ident) {
             timelines.push(self.timeline()?);
         }
@@ -865,7 +867,7 @@ impl<'t> Parser<'t> {
         };
         let name = self.expect_ident("the timeline's name")?;
         self.expect(TokenKind::LParen, "`(`")?;
-        let mut tags = Vec::new();
+        let mut tags = SmallVec::new();
         if !self.at(TokenKind::RParen) {
             tags.push(self.flag("a timeline tag")?);
             while self.eat(TokenKind::Comma).is_some() {
@@ -903,7 +905,7 @@ impl<'t> Parser<'t> {
                 break;
             }
             let before = self.pos;
-            let r = if self.at_kw("VALUE") {
+            let r = if self.at_kw(Keyword::Value) {
                 self.sync_rule()
             } else {
                 self.err_expected("`VALUE` or `}`");
@@ -912,7 +914,7 @@ impl<'t> Parser<'t> {
             match r {
                 Some(r) => rules.push(r),
                 None => {
-                    self.recover_from(before, &["VALUE"], false);
+                    self.recover_from(before, &[Keyword::Value], false);
                     if self.pos == before {
                         self.bump();
                     }
@@ -949,7 +951,7 @@ impl<'t> Parser<'t> {
         let name = self.expect_ident("the problem's name");
         let header = (|| {
             self.expect(TokenKind::LParen, "`(`")?;
-            let domain_kw = self.expect_kw("DOMAIN")?;
+            let domain_kw = self.expect_kw(Keyword::Domain, "DOMAIN")?;
             let domain = self.expect_ident("the domain's name")?;
             self.expect(TokenKind::RParen, "`)`")?;
             Some((domain_kw, domain))
@@ -984,7 +986,7 @@ impl<'t> Parser<'t> {
         loop {
             let ends = self.nth(0).is_none()
                 || self.at_any_kw(&ITEM_KEYWORDS)
-                || (block == Block::Rule && self.at_kw("VALUE"));
+                || (block == Block::Rule && self.at_kw(Keyword::Value));
             if ends {
                 self.close_brace(open, what);
                 break;
@@ -1005,8 +1007,8 @@ impl<'t> Parser<'t> {
                     self.end_semi(after);
                 }
                 None => {
-                    let stop: &[&str] = if block == Block::Rule {
-                        &["VALUE"]
+                    let stop: &[Keyword] = if block == Block::Rule {
+                        &[Keyword::Value]
                     } else {
                         &[]
                     };
@@ -1024,12 +1026,11 @@ impl<'t> Parser<'t> {
         matches!(
             self.nth_kind(0),
             Some(TokenKind::Var | TokenKind::Int | TokenKind::Plus | TokenKind::Minus)
-        ) || self.at_kw("INF")
+        ) || self.at_kw(Keyword::Inf)
     }
 
     fn is_relation_kw(&self, k: usize) -> bool {
-        self.nth_kind(k) == Some(TokenKind::Ident)
-            && RelationKind::from_keyword(self.nth_text(k)).is_some()
+        matches!(self.nth_keyword(k), Keyword::Relation(_))
     }
 
     fn unknown_relation(&mut self, k: usize) {
@@ -1101,8 +1102,10 @@ impl<'t> Parser<'t> {
 
     fn relation(&mut self, from: Option<Ident>) -> Option<RelationStmt> {
         let kw = self.bump();
-        let kind = RelationKind::from_keyword(kw.span.text(self.text))?;
-        let mut bounds = Vec::new();
+        let Keyword::Relation(kind) = kw.keyword else {
+            return None;
+        };
+        let mut bounds = SmallVec::new();
         while self.at(TokenKind::LBracket) {
             bounds.push(self.range()?);
         }
@@ -1130,9 +1133,9 @@ impl<'t> Parser<'t> {
         let timeline = self.expect_ident("the timeline's name")?;
         self.expect(TokenKind::Dot, "`.` after the timeline")?;
         let value = self.decision()?;
-        let at = if self.at_kw("AT") {
+        let at = if self.at_kw(Keyword::At) {
             let kw = self.bump().span;
-            let mut ranges = Vec::new();
+            let mut ranges = SmallVec::new();
             while self.at(TokenKind::LBracket) {
                 ranges.push(self.range()?);
             }
@@ -1177,7 +1180,7 @@ impl<'t> Parser<'t> {
         };
         let name = self.expect_ident("a value name")?;
         let open = self.expect(TokenKind::LParen, "`(` after the value name")?;
-        let mut args = Vec::new();
+        let mut args = SmallVec::new();
         if !self.at(TokenKind::RParen) {
             args.push(self.arg()?);
             while self.eat(TokenKind::Comma).is_some() {
@@ -1232,7 +1235,7 @@ impl<'t> Parser<'t> {
     }
 
     fn literal(&mut self) -> Option<Literal> {
-        if self.at(TokenKind::Ident) && !self.at_kw("INF") {
+        if self.at(TokenKind::Ident) && !self.at_kw(Keyword::Inf) {
             return Some(Literal::Name(self.ident()));
         }
         self.number("a number or an enumeration literal")
@@ -1241,7 +1244,7 @@ impl<'t> Parser<'t> {
 
     fn flag_list(&mut self) -> Option<FlagList> {
         let open = self.bump().span;
-        let mut flags = vec![self.flag("a flag")?];
+        let mut flags = smallvec::smallvec![self.flag("a flag")?];
         while self.eat(TokenKind::Comma).is_some() {
             flags.push(self.flag("a flag")?);
         }
@@ -1294,7 +1297,7 @@ impl<'t> Parser<'t> {
         let sign = self.sign();
         let magnitude = if self.at(TokenKind::Int) {
             Magnitude::Int(self.int_lit())
-        } else if self.at_kw("INF") {
+        } else if self.at_kw(Keyword::Inf) {
             Magnitude::Inf(self.bump().span)
         } else {
             self.err_expected(if sign.is_some() {
@@ -1354,7 +1357,7 @@ impl<'t> Parser<'t> {
     /// `term ((+|-) term)*`
     fn expr(&mut self) -> Option<Expr> {
         let start = self.cur_span().start;
-        let mut terms = vec![self.term(false)?];
+        let mut terms = smallvec::smallvec![self.term(false)?];
         while matches!(self.nth_kind(0), Some(TokenKind::Plus | TokenKind::Minus)) {
             terms.push(self.term(true)?);
         }
@@ -1383,7 +1386,9 @@ impl<'t> Parser<'t> {
                 }
             }
             Some(TokenKind::Var) => (None, Atom::Var(self.var())),
-            Some(TokenKind::Ident) if self.at_kw("INF") => (None, Atom::Inf(self.bump().span)),
+            Some(TokenKind::Ident) if self.at_kw(Keyword::Inf) => {
+                (None, Atom::Inf(self.bump().span))
+            }
             Some(TokenKind::Ident) => (None, Atom::Name(self.ident())),
             _ => {
                 self.err_expected("a `?variable`, a number or a name");

@@ -1,32 +1,59 @@
-//! Throughput probe of lex + parse on a generated 1 MB domain, independent of criterion and
-//! of machine load when run under `perf stat -e task-clock` (CPU time, not wall time):
+//! Throughput probes on generated 1 MB domains, independent of criterion: lex + parse, and
+//! parse + lower (the end-to-end figure of the issue). They assert nothing about time (timing
+//! assertions are flaky); they print the figure. Run by hand:
 //! `cargo test -p domain-lang --release --test syntax_throughput -- --ignored --nocapture`
-//! It asserts nothing about time (timing assertions are flaky); it prints the figure.
+//! Under `valgrind --tool=callgrind` with `KEEN_PARSE_ROUNDS=1` they count instructions,
+//! which, unlike wall time, does not depend on the load of the machine.
 
 mod syntax_support;
 
+use domain_lang::lower::lower_domain;
 use domain_lang::parser::parse;
 use std::time::Instant;
+
+/// Rounds to run: `KEEN_PARSE_ROUNDS`, else 30.
+fn rounds() -> usize {
+    std::env::var("KEEN_PARSE_ROUNDS")
+        .ok()
+        .and_then(|r| r.parse().ok())
+        .unwrap_or(30)
+}
+
+fn report(what: &str, len: usize, rounds: usize, t: Instant) {
+    let secs = t.elapsed().as_secs_f64();
+    let mib = (len * rounds) as f64 / (1 << 20) as f64;
+    println!(
+        "{rounds} x {what} of {len} bytes: {:.1} MiB/s (wall clock)",
+        mib / secs
+    );
+}
 
 #[test]
 #[ignore = "measurement, run by hand"]
 fn parse_one_megabyte_domain() {
     let text = syntax_support::generate::generated_domain(1 << 20);
     assert!(parse(&text).diagnostics.is_empty());
-    // `KEEN_PARSE_ROUNDS=1` is handy under valgrind.
-    let rounds: usize = std::env::var("KEEN_PARSE_ROUNDS")
-        .ok()
-        .and_then(|r| r.parse().ok())
-        .unwrap_or(30);
+    let rounds = rounds();
     let t = Instant::now();
     for _ in 0..rounds {
         std::hint::black_box(parse(std::hint::black_box(&text)));
     }
-    let secs = t.elapsed().as_secs_f64();
-    let mb = (text.len() * rounds) as f64 / 1e6;
-    println!(
-        "{rounds} parses of {} bytes: {:.1} MB/s (wall clock)",
-        text.len(),
-        mb / secs
-    );
+    report("parse", text.len(), rounds, t);
+}
+
+#[test]
+#[ignore = "measurement, run by hand"]
+fn parse_and_lower_one_megabyte_domain() {
+    // The input of the `generated_1MB` group of the lower bench.
+    let text = syntax_support::generate::generated_valid_domain(420, 20);
+    let p = parse(&text);
+    let (dom, diags) = lower_domain(p.file.domain.as_ref().expect("a domain"));
+    assert!(dom.is_some() && diags.is_empty(), "{diags:?}");
+    let rounds = rounds();
+    let t = Instant::now();
+    for _ in 0..rounds {
+        let p = parse(std::hint::black_box(&text));
+        std::hint::black_box(lower_domain(p.file.domain.as_ref().expect("a domain")));
+    }
+    report("parse+lower", text.len(), rounds, t);
 }

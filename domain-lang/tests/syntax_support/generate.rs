@@ -1,4 +1,5 @@
-//! A generated DDL.3 domain of any size, shared by the parse bench and the throughput test.
+//! Generated DDL.3 domains of any size, shared by the parse and lower benches and the
+//! throughput probes.
 
 use std::fmt::Write as _;
 
@@ -35,6 +36,50 @@ pub fn generated_domain(target: usize) -> String {
              \t}}\n"
         );
         i += 1;
+    }
+    s.push_str("}\n");
+    s
+}
+
+/// A semantically valid domain (it lowers without error) of `types` state-variable types with `values` values each (two
+/// parameters, two successors with linear and enumeration constraints per value), one
+/// component per type and one synchronization per component.
+pub fn generated_valid_domain(types: usize, values: usize) -> String {
+    let mut s = String::from(
+        "DOMAIN Generated {\n\tTEMPORAL_MODULE tm = [0, 100000], 100000;\n\
+         \tPAR_TYPE NumericParameterType n = [-1000000, 1000000];\n\
+         \tPAR_TYPE EnumerationParameterType e = { alpha, beta, gamma, delta };\n",
+    );
+    for t in 0..types {
+        let sigs: Vec<String> = (0..values).map(|i| format!("V{i}(n, e)")).collect();
+        let _ = writeln!(
+            s,
+            "\tCOMP_TYPE SingletonStateVariable Type{t} ({}) {{",
+            sigs.join(", ")
+        );
+        for i in 0..values {
+            let (a, b) = ((i + 1) % values, (i + 2) % values);
+            let _ = writeln!(
+                s,
+                "\t\tVALUE V{i}(?x, ?s) [1, {}] MEETS {{ V{a}(?y, ?r); V{b}(?z, ?q); ?y = 2 * ?x + 3; ?r != ?s; ?z <= ?x - 1; }}",
+                10 + i
+            );
+        }
+        s.push_str("\t}\n");
+    }
+    for t in 0..types {
+        let _ = writeln!(
+            s,
+            "\tCOMPONENT C{t} {{ FLEXIBLE tl(primitive) }} : Type{t};"
+        );
+    }
+    for t in 0..types {
+        let u = (t + 1) % types;
+        let _ = writeln!(
+            s,
+            "\tSYNCHRONIZE C{t}.tl {{\n\t\tVALUE V0(?x, ?s) {{\n\t\t\tcd0 C{u}.tl.V1(?y, ?r);\n\t\t\tcd1 <!> C{u}.tl.V2(?w, ?s);\n\
+             \t\t\tDURING [0, +INF] [0, +INF] cd0;\n\t\t\tcd0 BEFORE [0, 50] cd1;\n\t\t\t?y = ?x + 1;\n\t\t}}\n\t}}"
+        );
     }
     s.push_str("}\n");
     s
