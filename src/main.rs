@@ -24,13 +24,16 @@ enum Format {
 #[derive(Subcommand)]
 enum Command {
     // Each subcommand is one variant here and one library call in `run`.
-    /// Plan a problem: a flexible plan, validated by the independent validator, dynamically
-    /// controllable unless --allow-non-dc.
+    /// The pipeline: parse, check, plan, verify (independent validator), dynamic
+    /// controllability (native STNU check and timed game), controller, 20 simulated runs, and
+    /// a report (src/pipeline/mod.rs).
     ///
-    /// Exit 0 with a plan, 1 when the search space is exhausted (no DC plan), 2 on input errors,
-    /// 3 when a limit stops the search.
+    /// Exit 0 with a plan and its controller (or the stage of --only passed), 1 when there is
+    /// no plan, it is not controllable, or a cross-check failed, 2 on input errors, 3 when a
+    /// planning limit stops the search. The game route undecided within its limits is
+    /// reported and does not change the exit code: the native verdict decides.
     #[command(
-        after_help = "Example:\n  keen plan --domain problems/rover/p2-w2-f10/rover.ddl --problem problems/rover/p2-w2-f10/rover.pdl --out plan.json"
+        after_help = "Example:\n  keen plan --domain problems/rover/p2-w2-f10/rover.ddl --problem problems/rover/p2-w2-f10/rover.pdl\n  keen plan --domain rover.ddl --problem rover.pdl --out-dir out/ --format json\n  keen plan --domain rover.ddl --problem rover.pdl --only dc --game-timeout 1"
     )]
     Plan {
         /// The domain file (.ddl).
@@ -42,16 +45,41 @@ enum Command {
         /// Write the plan (JSON, planner/PLAN_FORMAT.md) to this file.
         #[arg(long)]
         out: Option<std::path::PathBuf>,
-        /// Output format.
+        /// Write plan.json, model.xta, model.xml, model.q, controller.json and report.md here.
+        #[arg(long)]
+        out_dir: Option<std::path::PathBuf>,
+        /// Output format: the text report, or everything as one JSON document.
         #[arg(long, value_enum, default_value_t = Format::Text)]
         format: Format,
+        /// Stop after this stage.
+        #[arg(long, value_parser = ["plan", "verify", "dc"])]
+        only: Option<String>,
+        /// Search the time-optimal strategy when the game route is winning.
+        #[arg(long)]
+        optimal: bool,
         /// Search seed: 0 keeps the heuristic order, others shuffle ties deterministically.
         #[arg(long, default_value_t = 0)]
         seed: u64,
-        /// Time limit in seconds (default 60).
+        /// Planning time limit in seconds (default 60).
         #[arg(long)]
         timeout: Option<f64>,
-        /// Return a consistent plan even if it is not dynamically controllable (with a warning).
+        /// Time limit of one game solve in seconds (default 5).
+        #[arg(long)]
+        game_timeout: Option<f64>,
+        /// Symbolic-state limit of one game solve (default 1000000).
+        #[arg(long)]
+        max_states: Option<usize>,
+        /// Skip the game route (the native DC check alone).
+        #[arg(long)]
+        no_game: bool,
+        /// Simulated runs against random nature (as many again against the adversary).
+        #[arg(long, default_value_t = 20)]
+        runs: usize,
+        /// Seed of the simulations.
+        #[arg(long, default_value_t = 1)]
+        sim_seed: u64,
+        /// Accept a consistent plan that is not dynamically controllable (with a warning; the
+        /// pipeline then stops after the DC stages, exit 1).
         #[arg(long)]
         allow_non_dc: bool,
     },
@@ -268,19 +296,40 @@ fn run(cli: Cli) -> ExitCode {
             domain,
             problem,
             out,
+            out_dir,
             format,
+            only,
+            optimal,
             seed,
             timeout,
+            game_timeout,
+            max_states,
+            no_game,
+            runs,
+            sim_seed,
             allow_non_dc,
         } => {
+            use keen::pipeline::Only;
             let req = keen::plan_cmd::PlanRequest {
                 domain,
                 problem,
                 out,
+                out_dir,
                 json: format == Format::Json,
                 seed,
                 timeout,
                 allow_non_dc,
+                only: only.map(|o| match o.as_str() {
+                    "plan" => Only::Plan,
+                    "verify" => Only::Verify,
+                    _ => Only::Dc,
+                }),
+                optimal,
+                no_game,
+                game_timeout,
+                max_states,
+                runs,
+                sim_seed,
             };
             let o = keen::plan_cmd::plan_command(&req);
             print!("{}", o.stdout);

@@ -1,5 +1,6 @@
-//! `keen plan` and `keen verify`: load a domain and problem, plan or validate, render the
-//! result. The binary prints [`CommandOutput`] and exits with its code (DESIGN §8).
+//! `keen plan` (the pipeline of [`crate::pipeline`]) and `keen verify`: load a domain and
+//! problem, run the stages or validate a plan, render the result. The binary prints [`CommandOutput`]
+//! and exits with its code (DESIGN §8).
 
 use std::path::{Path, PathBuf};
 use std::time::Duration;
@@ -9,12 +10,12 @@ use domain_lang::lower::analyze;
 use domain_lang::model::{Domain, Problem};
 use domain_lang::source::SourceFile;
 use planner::plan::Plan;
-use planner::search::{self, Options, Outcome};
 use planner::temporal::{self, Algorithm};
 use planner::validate::validate;
 use serde_json::json;
 
 use crate::exit;
+use crate::pipeline::{self, Only, Pipeline, PipelineOptions, StageStatus};
 
 /// What a command prints and how it exits.
 #[derive(Clone, Debug, PartialEq, Eq)]
@@ -37,7 +38,7 @@ impl CommandOutput {
     }
 }
 
-/// Arguments of `keen plan`.
+/// Arguments of `keen plan` as the command line gives them.
 #[derive(Clone, Debug)]
 pub struct PlanRequest {
     /// Domain file.
@@ -46,14 +47,65 @@ pub struct PlanRequest {
     pub problem: PathBuf,
     /// Where to write the plan JSON.
     pub out: Option<PathBuf>,
-    /// Print JSON instead of text.
+    /// Where to write plan.json, model.xta/.xml/.q, controller.json and report.md.
+    pub out_dir: Option<PathBuf>,
+    /// Print the JSON report instead of text.
     pub json: bool,
     /// Search seed (0: heuristic order).
     pub seed: u64,
-    /// Time limit in seconds.
+    /// Planning time limit in seconds (default 60).
     pub timeout: Option<f64>,
     /// Accept a consistent plan that is not dynamically controllable.
     pub allow_non_dc: bool,
+    /// Stop after this stage.
+    pub only: Option<Only>,
+    /// Search the time-optimal strategy when the game is winning.
+    pub optimal: bool,
+    /// Skip the game route.
+    pub no_game: bool,
+    /// Time limit of one game solve in seconds (default 5).
+    pub game_timeout: Option<f64>,
+    /// Symbolic-state limit of one game solve.
+    pub max_states: Option<usize>,
+    /// Simulated runs.
+    pub runs: usize,
+    /// Simulation seed.
+    pub sim_seed: u64,
+}
+
+/// A positive, finite number of seconds, or the default.
+fn seconds(
+    flag: &str,
+    v: Option<f64>,
+    default: Option<Duration>,
+) -> Result<Option<Duration>, String> {
+    match v {
+        Some(t) if !(t.is_finite() && t > 0.0) => Err(format!(
+            "error: {flag} must be a positive number of seconds, got {t}\n"
+        )),
+        Some(t) => Ok(Some(Duration::from_secs_f64(t))),
+        None => Ok(default),
+    }
+}
+
+impl PlanRequest {
+    /// The pipeline options, or the usage error.
+    pub fn options(&self) -> Result<PipelineOptions, String> {
+        let d = PipelineOptions::default();
+        Ok(PipelineOptions {
+            seed: self.seed,
+            plan_timeout: seconds("--timeout", self.timeout, d.plan_timeout)?,
+            allow_non_dc: self.allow_non_dc,
+            game: !self.no_game,
+            game_timeout: seconds("--game-timeout", self.game_timeout, d.game_timeout)?,
+            max_states: self.max_states.unwrap_or(d.max_states),
+            optimal: self.optimal,
+            runs: self.runs,
+            sim_seed: self.sim_seed,
+            only: self.only,
+            ..d
+        })
+    }
 }
 
 fn read(path: &Path) -> Result<SourceFile, String> {
@@ -86,129 +138,57 @@ pub fn load(domain: &Path, problem: &Path) -> Result<(Domain, Problem), String> 
     }
 }
 
-/// `keen plan`: plan, validate the plan with the independent validator, report.
+/// `keen plan`: the pipeline ([`crate::pipeline`]), its report printed, its files written.
 pub fn plan_command(req: &PlanRequest) -> CommandOutput {
-    let (domain, problem) = match load(&req.domain, &req.problem) {
-        Ok(x) => x,
+    let opts = match req.options() {
+        Ok(o) => o,
         Err(e) => return CommandOutput::input_error(e),
     };
-    let timeout = match req.timeout {
-        Some(t) if !(t.is_finite() && t > 0.0) => {
-            return CommandOutput::input_error(format!(
-                "error: --timeout must be a positive number of seconds, got {t}\n"
-            ))
-        }
-        Some(t) => Some(Duration::from_secs_f64(t)),
-        None => Options::default().time_limit,
-    };
-    let opts = Options {
-        seed: req.seed,
-        time_limit: timeout,
-        allow_non_dc: req.allow_non_dc,
-        ..Options::default()
-    };
-    let outcome = match search::plan(&domain, &problem, &opts) {
-        Ok(o) => o,
+    let report = match Pipeline::new(opts).run(&req.domain, &req.problem) {
+        Ok(r) => r,
         Err(e) => return CommandOutput::input_error(format!("error: {e}\n")),
     };
     let mut stderr = String::new();
-    match outcome {
-        Outcome::Found { plan, dc, stats } => {
-            let report = validate(&domain, &problem, &plan);
-            if !report.is_valid() {
-                // The validator disagrees with the search: a planner bug, never hidden.
-                return CommandOutput {
-                    code: exit::NEGATIVE,
-                    stdout: String::new(),
-                    stderr: format!("error: the planner returned a plan the validator rejects (a bug):\n{report}"),
-                };
-            }
-            if !dc {
-                stderr.push_str("warning: the plan is consistent but NOT dynamically controllable (--allow-non-dc)\n");
-            }
-            if let Some(out) = &req.out {
-                if let Err(e) = std::fs::write(out, plan.to_json()) {
-                    return CommandOutput::input_error(format!(
-                        "error: cannot write {}: {e}\n",
-                        out.display()
-                    ));
-                }
-            }
-            let stdout = if req.json {
-                format!(
-                    "{:#}\n",
-                    json!({"status": "found", "dynamically_controllable": dc, "valid": true, "stats": stats, "plan": serde_json::from_str::<serde_json::Value>(&plan.to_json()).expect("plan JSON")})
-                )
-            } else {
-                format!(
-                    "{plan}\nvalid: yes (independent validator)\ndynamically controllable: {}\nsearch: {} nodes, {} backtracks, {} DC checks ({} failed), {:.1} ms\n",
-                    if dc { "yes" } else { "NO" },
-                    stats.nodes,
-                    stats.backtracks,
-                    stats.dc_checks,
-                    stats.dc_failures,
-                    stats.micros as f64 / 1000.0
-                )
-            };
-            CommandOutput {
-                code: exit::OK,
-                stdout,
-                stderr,
-            }
+    for st in &report.stages {
+        if matches!(st.status, StageStatus::InputError | StageStatus::Bug) {
+            stderr.push_str(&format!("error: {}: {}\n", st.stage.name(), st.summary));
         }
-        Outcome::Exhausted {
-            stats,
-            non_dc_candidate,
-        } => {
-            let why = if non_dc_candidate {
-                "consistent candidate plans exist, but none is dynamically controllable"
-            } else if opts.allow_non_dc {
-                "no consistent plan"
-            } else {
-                "no candidate plan survived the worst-case-duration pruning (nature's latest choices do not fit the horizon and the observed windows)"
-            };
-            let stdout = if req.json {
-                format!(
-                    "{:#}\n",
-                    json!({"status": "no_plan", "reason": why, "stats": stats})
-                )
-            } else {
-                format!(
-                    "no {}plan: search space exhausted ({} nodes, {:.1} ms): {why}\n",
-                    if opts.allow_non_dc {
-                        ""
-                    } else {
-                        "dynamically controllable "
-                    },
-                    stats.nodes,
-                    stats.micros as f64 / 1000.0
-                )
-            };
-            CommandOutput {
-                code: exit::NEGATIVE,
-                stdout,
-                stderr,
-            }
+    }
+    for e in &report.errors {
+        stderr.push_str(&format!("error: {e}\n"));
+    }
+    if report.plan.as_ref().and_then(|p| p.planner_dc) == Some(false) {
+        stderr.push_str(
+            "warning: the plan is consistent but NOT dynamically controllable (--allow-non-dc)\n",
+        );
+    }
+    let written = (|| -> Result<(), String> {
+        if let (Some(out), Some(text)) = (&req.out, &report.artifacts.plan_json) {
+            std::fs::write(out, text)
+                .map_err(|e| format!("error: cannot write {}: {e}\n", out.display()))?;
         }
-        Outcome::Limit { which, stats } => {
-            let stdout = if req.json {
-                format!(
-                    "{:#}\n",
-                    json!({"status": "limit", "limit": which, "stats": stats})
-                )
-            } else {
-                format!(
-                    "no plan found within limits ({which} after {} nodes, {:.1} ms)\n",
-                    stats.nodes,
-                    stats.micros as f64 / 1000.0
-                )
-            };
-            CommandOutput {
-                code: exit::LIMIT,
-                stdout,
-                stderr,
-            }
+        if let Some(dir) = &req.out_dir {
+            report.write_dir(dir).map_err(|e| format!("error: {e}\n"))?;
         }
+        Ok(())
+    })();
+    if let Err(e) = written {
+        stderr.push_str(&e);
+        return CommandOutput {
+            code: exit::INPUT,
+            stdout: String::new(),
+            stderr,
+        };
+    }
+    let stdout = if req.json {
+        format!("{:#}\n", report.to_json())
+    } else {
+        pipeline::render_text(&report)
+    };
+    CommandOutput {
+        code: report.exit_code(),
+        stdout,
+        stderr,
     }
 }
 

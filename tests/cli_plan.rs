@@ -1,4 +1,4 @@
-//! `keen plan` and `keen verify` end to end: exit codes, outputs, files.
+//! `keen plan` (the pipeline) and `keen verify` end to end: exit codes, outputs, files.
 
 use std::path::PathBuf;
 use std::process::Command;
@@ -34,26 +34,37 @@ fn tmp(name: &str) -> PathBuf {
     dir.join(name)
 }
 
+/// Game limits that are deterministic and quick in debug builds.
+const QUICK: [&str; 4] = ["--max-states", "1500", "--game-timeout", "600"];
+
+fn plan(d: &str, p: &str, extra: &[&str]) -> (i32, String, String) {
+    let mut args = vec!["plan", "--domain", d, "--problem", p];
+    args.extend_from_slice(&QUICK);
+    args.extend_from_slice(extra);
+    keen(&args)
+}
+
+fn json(s: &str) -> serde_json::Value {
+    serde_json::from_str(s).unwrap_or_else(|e| panic!("{e}: {s}"))
+}
+
 #[test]
 fn plan_then_verify_a_rover_instance() {
     let (d, p) = rover("p2-w2-f10");
     let out = tmp("p2.json");
-    let (code, stdout, stderr) = keen(&[
-        "plan",
-        "--domain",
-        &d,
-        "--problem",
-        &p,
-        "--out",
-        out.to_str().unwrap(),
-    ]);
+    let (code, stdout, stderr) = plan(&d, &p, &["--out", out.to_str().unwrap()]);
     assert_eq!(code, 0, "{stdout}{stderr}");
-    assert!(
-        stdout.contains("dynamically controllable: yes")
-            && stdout.contains("TakingPicture(1, ")
-            && stdout.contains("goal pic2"),
-        "{stdout}"
-    );
+    for needle in [
+        "native DC: yes",
+        "TakingPicture(1, ",
+        "goal pic2",
+        "expected duration:",
+        "worst-case duration:",
+        "violations: 0",
+        "exit 0: plan found and controller synthesized",
+    ] {
+        assert!(stdout.contains(needle), "{needle}: {stdout}");
+    }
     let (code, stdout, _) = keen(&[
         "verify",
         "--domain",
@@ -65,50 +76,120 @@ fn plan_then_verify_a_rover_instance() {
     ]);
     assert_eq!(code, 0, "{stdout}");
     assert!(stdout.contains("plan is valid"));
-    // JSON output carries the same plan and the statistics.
-    let (code, stdout, _) = keen(&["plan", "--domain", &d, "--problem", &p, "--format", "json"]);
+    // The JSON report carries the same plan, every stage, and the timings apart.
+    let (code, stdout, _) = plan(&d, &p, &["--format", "json"]);
     assert_eq!(code, 0);
-    let v: serde_json::Value = serde_json::from_str(&stdout).unwrap();
-    assert_eq!(v["status"], "found");
+    let v = json(&stdout);
+    assert_eq!(v["format"], "keen-pipeline/1");
+    assert_eq!(v["plan"]["status"], "found");
     assert_eq!(
-        v["plan"],
-        serde_json::from_str::<serde_json::Value>(&std::fs::read_to_string(&out).unwrap()).unwrap()
+        v["plan"]["plan"],
+        json(&std::fs::read_to_string(&out).unwrap())
     );
-    assert!(v["stats"]["nodes"].as_u64().unwrap() > 0);
+    assert!(v["plan"]["stats"]["nodes"].as_u64().unwrap() > 0);
+    let names: Vec<&str> = v["stages"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|s| s["stage"].as_str().unwrap())
+        .collect();
+    assert_eq!(
+        names,
+        [
+            "parse",
+            "check",
+            "plan",
+            "verify",
+            "dc_native",
+            "dc_game",
+            "controller",
+            "simulate"
+        ]
+    );
+    for n in &names {
+        assert!(v["timings"]["stages"][n].as_f64().is_some(), "{n}");
+    }
+    assert_eq!(v["native_dc"]["dynamically_controllable"], true);
+    assert!(v["game_dc"]["model"]["locations"].as_u64().unwrap() > 0);
+    assert_eq!(v["simulation"]["violations"], 0);
+    assert_eq!(v["simulation"]["random"]["runs"], 20);
+    assert_eq!(v["exit_code"], 0);
 }
 
 #[test]
-fn same_seed_same_plan() {
+fn only_stops_early() {
+    let (d, p) = rover("p1-w1-f10");
+    for (only, last) in [("plan", "plan"), ("verify", "verify"), ("dc", "dc_game")] {
+        let (code, stdout, stderr) = plan(&d, &p, &["--only", only, "--format", "json"]);
+        assert_eq!(code, 0, "{only}: {stderr}");
+        let v = json(&stdout);
+        let stages = v["stages"].as_array().unwrap();
+        assert_eq!(stages.last().unwrap()["stage"], last, "{only}");
+        assert!(v["controller"].is_null() && v["simulation"].is_null());
+    }
+    let (code, _, stderr) = keen(&["plan", "--domain", &d, "--problem", &p, "--only", "game"]);
+    assert_eq!(code, 2, "{stderr}");
+}
+
+#[test]
+fn out_dir_writes_every_file() {
+    let (d, p) = rover("p1-w1-f10");
+    let dir = tmp("out-dir");
+    let (code, _, stderr) = plan(&d, &p, &["--out-dir", dir.to_str().unwrap()]);
+    assert_eq!(code, 0, "{stderr}");
+    let read =
+        |n: &str| std::fs::read_to_string(dir.join(n)).unwrap_or_else(|e| panic!("{n}: {e}"));
+    let sys = tga::xta::parse(&read("model.xta"), "model.xta").expect("model.xta loads back");
+    tga::model::Network::compile(&sys).expect("model.xta compiles");
+    tga::xml::parse(&read("model.xml"), "model.xml").expect("model.xml loads back");
+    assert!(read("model.q").starts_with("control: A["));
+    let c =
+        keen::exec::Controller::from_json(&read("controller.json")).expect("controller.json loads");
+    assert_eq!(
+        *c.plan(),
+        planner::plan::Plan::from_json(&read("plan.json")).unwrap()
+    );
+    assert!(read("report.md").contains("| stage | status | time | summary |"));
+}
+
+#[test]
+fn same_seed_same_report() {
     let (d, p) = rover("p2-w3-f10");
-    let a = keen(&[
-        "plan",
-        "--domain",
-        &d,
-        "--problem",
-        &p,
-        "--format",
-        "json",
-        "--seed",
-        "7",
-    ]);
-    let b = keen(&[
-        "plan",
-        "--domain",
-        &d,
-        "--problem",
-        &p,
-        "--format",
-        "json",
-        "--seed",
-        "7",
-    ]);
+    let args = ["--format", "json", "--seed", "7", "--sim-seed", "4"];
+    let a = plan(&d, &p, &args);
+    let b = plan(&d, &p, &args);
     let strip = |s: &str| {
-        let mut v: serde_json::Value = serde_json::from_str(s).unwrap();
-        v["stats"]["micros"] = 0.into();
+        let mut v = json(s);
+        v.as_object_mut()
+            .unwrap()
+            .remove("timings")
+            .expect("a timings object");
         v
     };
     assert_eq!(a.0, 0);
     assert_eq!(strip(&a.1), strip(&b.1));
+}
+
+#[test]
+fn an_infeasible_instance_exits_1() {
+    let dir = tmp("p1-w1-f60");
+    let (code, _, stderr) = keen(&[
+        "gen",
+        "rover",
+        "--pictures",
+        "1",
+        "--windows",
+        "1",
+        "--flex",
+        "60",
+        "--out",
+        dir.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{stderr}");
+    let (d, p) = (dir.join("rover.ddl"), dir.join("rover.pdl"));
+    let (code, stdout, _) = plan(d.to_str().unwrap(), p.to_str().unwrap(), &[]);
+    assert_eq!(code, 1, "{stdout}");
+    assert!(stdout.contains("search space exhausted"), "{stdout}");
 }
 
 #[test]
@@ -162,10 +243,25 @@ fn input_errors_and_limits_have_their_exit_codes() {
     assert!(stderr.contains("cannot read"), "{stderr}");
     let (code, _, stderr) = keen(&["plan", "--domain", &d, "--problem", &d]);
     assert_eq!(code, 2, "{stderr}");
-    let (code, _, stderr) = keen(&["plan", "--domain", &d, "--problem", &p, "--timeout", "-1"]);
-    assert_eq!(code, 2, "{stderr}");
+    for flag in ["--timeout", "--game-timeout"] {
+        let arg = format!("{flag}=-1");
+        let (code, _, stderr) = keen(&["plan", "--domain", &d, "--problem", &p, &arg]);
+        assert_eq!(code, 2, "{flag}: {stderr}");
+        assert!(stderr.contains(flag), "{stderr}");
+    }
     let (code, _, _) = keen(&["verify", "--domain", &d, "--problem", &p, "--plan", &d]);
     assert_eq!(code, 2);
+    // A syntax error: file:line:col in the report.
+    let bad = tmp("bad.pdl");
+    std::fs::write(&bad, "PROBLEM P (DOMAIN D) {\n  oops\n").unwrap();
+    let (code, stdout, stderr) =
+        keen(&["plan", "--domain", &d, "--problem", bad.to_str().unwrap()]);
+    assert_eq!(code, 2, "{stdout}{stderr}");
+    assert!(
+        stdout.contains(&format!("{}:2:", bad.display())),
+        "{stdout}"
+    );
+    assert!(stderr.contains("error: parse:"), "{stderr}");
     // A limit: the heaviest instance, with a timeout too short to finish.
     let (d5, p5) = rover("p5-w4-f20");
     let (code, stdout, _) = keen(&[
@@ -228,11 +324,15 @@ fn non_dc_plans_only_on_request() {
         stdout.contains("none is dynamically controllable"),
         "{stdout}"
     );
-    let (code, stdout, stderr) = keen(&["plan", "--domain", d, "--problem", p, "--allow-non-dc"]);
-    assert_eq!(code, 0, "{stdout}{stderr}");
-    assert!(
-        stderr.contains("NOT dynamically controllable")
-            && stdout.contains("dynamically controllable: NO"),
-        "{stderr}"
-    );
+    // With --allow-non-dc the plan is found and judged: not DC by both routes (or the game
+    // undecided), no controller, exit 1; `--only plan` stops before the judgement.
+    let (code, stdout, stderr) = plan(d, p, &["--allow-non-dc", "--format", "json"]);
+    assert_eq!(code, 1, "{stdout}{stderr}");
+    assert!(stderr.contains("NOT dynamically controllable"), "{stderr}");
+    let v = json(&stdout);
+    assert_eq!(v["native_dc"]["dynamically_controllable"], false);
+    assert_ne!(v["game_dc"]["verdict"], "winning");
+    assert!(v["controller"].is_null() && v["errors"].as_array().unwrap().is_empty());
+    let (code, _, stderr) = plan(d, p, &["--allow-non-dc", "--only", "plan"]);
+    assert_eq!(code, 0, "{stderr}");
 }

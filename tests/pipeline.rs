@@ -1,0 +1,268 @@
+//! `keen::pipeline` as a library: every stage, early stops, files, exit codes, determinism.
+
+use std::path::PathBuf;
+use std::time::Duration;
+
+use domain_lang::source::SourceFile;
+use keen::exec::Controller;
+use keen::pipeline::{
+    render_markdown, render_text, Only, Pipeline, PipelineOptions, PipelineReport, PlanStatus,
+    Stage, StageStatus,
+};
+use keen::rover::{generate, RoverParams};
+use tga::game::Verdict;
+
+fn root() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+}
+
+fn rover(name: &str) -> (PathBuf, PathBuf) {
+    let dir = root().join("problems/rover").join(name);
+    (dir.join("rover.ddl"), dir.join("rover.pdl"))
+}
+
+/// Options whose every limit is deterministic (states, not seconds), and fast in debug.
+fn quick() -> PipelineOptions {
+    PipelineOptions {
+        game_timeout: Some(Duration::from_secs(600)),
+        max_states: 1_500,
+        ..PipelineOptions::default()
+    }
+}
+
+fn run(name: &str, opts: PipelineOptions) -> PipelineReport {
+    let (d, p) = rover(name);
+    Pipeline::new(opts).run(&d, &p).expect("files readable")
+}
+
+fn stages(r: &PipelineReport) -> Vec<Stage> {
+    r.stages.iter().map(|s| s.stage).collect()
+}
+
+fn without_timings(r: &PipelineReport) -> serde_json::Value {
+    let mut v = r.to_json();
+    v.as_object_mut()
+        .unwrap()
+        .remove("timings")
+        .expect("timings");
+    v
+}
+
+#[test]
+fn a_rover_instance_end_to_end() {
+    let r = run("p1-w1-f10", quick());
+    assert_eq!(r.exit_code(), 0, "{}", render_text(&r));
+    assert_eq!(
+        stages(&r),
+        [
+            Stage::Parse,
+            Stage::Check,
+            Stage::Plan,
+            Stage::Verify,
+            Stage::DcNative,
+            Stage::DcGame,
+            Stage::Controller,
+            Stage::Simulate
+        ]
+    );
+    // Every stage that ran has its time, apart from the data.
+    for s in &r.stages {
+        assert!(r.seconds(s.stage).is_some(), "{:?}", s.stage);
+    }
+    assert!(r.validation.as_ref().unwrap().valid);
+    assert!(r.native_dc.as_ref().unwrap().dynamically_controllable);
+    let g = r.game_dc.as_ref().unwrap();
+    assert!(g.model.locations > 0 && g.model.clocks > 0 && g.model.bytes > 0);
+    match g.verdict {
+        // Today the game is undecided on rover plans within small limits; when it decides, it
+        // must agree.
+        Verdict::Unknown => {
+            assert_eq!(g.limit.as_deref(), Some("states"));
+            assert_eq!(r.stage(Stage::DcGame).unwrap().status, StageStatus::Limit);
+            assert!(render_text(&r).contains("game DC: unknown within limits ("));
+        }
+        v => assert_eq!(v, Verdict::Winning),
+    }
+    let c = r.controller.as_ref().unwrap();
+    assert_eq!(c.time_points, r.plan.as_ref().unwrap().time_points);
+    assert!(c.constraints > 0 && c.bytes > 0);
+    let sim = r.simulation.as_ref().unwrap();
+    assert_eq!((sim.random.runs, sim.violations), (20, 0));
+    assert!(sim.random.min <= sim.random.mean && sim.random.mean <= sim.random.max);
+    assert!(sim.worst_observed >= sim.random.max);
+    assert!(sim.worst_observed <= sim.worst_bound.unwrap() as f64);
+    assert!(r.errors.is_empty());
+    let text = render_text(&r);
+    for needle in [
+        "dc native",
+        "native DC: yes",
+        "expected duration:",
+        "worst-case duration:",
+        "controller: stnu_dispatcher",
+        "start [",
+        "exit 0: plan found and controller synthesized",
+    ] {
+        assert!(text.contains(needle), "{needle} missing from\n{text}");
+    }
+    let md = render_markdown(&r);
+    assert!(md.contains("| stage | status | time | summary |") && md.contains("```"));
+}
+
+#[test]
+fn each_only_stops_at_its_stage() {
+    for (only, last) in [
+        (Only::Plan, Stage::Plan),
+        (Only::Verify, Stage::Verify),
+        (Only::Dc, Stage::DcGame),
+    ] {
+        let r = run(
+            "p1-w1-f10",
+            PipelineOptions {
+                only: Some(only),
+                ..quick()
+            },
+        );
+        assert_eq!(r.exit_code(), 0, "{only:?}");
+        assert_eq!(stages(&r).last(), Some(&last), "{only:?}");
+        assert!(r.controller.is_none() && r.simulation.is_none());
+        assert!(r.artifacts.plan_json.is_some());
+        assert_eq!(r.artifacts.model_xta.is_some(), only == Only::Dc);
+    }
+}
+
+#[test]
+fn out_dir_files_load_back() {
+    let r = run("p1-w1-f10", quick());
+    let dir = std::env::temp_dir().join(format!("keen-pipeline-{}", std::process::id()));
+    let files = r.write_dir(&dir).unwrap();
+    let names: Vec<String> = files
+        .iter()
+        .map(|f| f.file_name().unwrap().to_string_lossy().into_owned())
+        .collect();
+    assert_eq!(
+        names,
+        [
+            "plan.json",
+            "model.xta",
+            "model.xml",
+            "model.q",
+            "controller.json",
+            "report.md"
+        ]
+    );
+    let read = |n: &str| std::fs::read_to_string(dir.join(n)).unwrap();
+    let sys = tga::xta::parse(&read("model.xta"), "model.xta").expect("model.xta parses");
+    tga::model::Network::compile(&sys).expect("model.xta compiles");
+    tga::xml::parse(&read("model.xml"), "model.xml").expect("model.xml parses");
+    tga::query::parse(&read("model.q"), "model.q").expect("model.q parses");
+    let c = Controller::from_json(&read("controller.json")).expect("controller loads");
+    assert_eq!(c.plan(), r.found_plan().unwrap());
+    assert_eq!(
+        planner::plan::Plan::from_json(&read("plan.json")).unwrap(),
+        *r.found_plan().unwrap()
+    );
+    assert_eq!(read("report.md"), render_markdown(&r));
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn same_seeds_same_report_apart_from_timings() {
+    let opts = PipelineOptions {
+        seed: 3,
+        sim_seed: 9,
+        ..quick()
+    };
+    let a = run("p2-w1-f10", opts.clone());
+    let b = run("p2-w1-f10", opts);
+    assert_eq!(a.exit_code(), 0);
+    assert_eq!(without_timings(&a), without_timings(&b));
+    // A different simulation seed changes the simulations, not the plan.
+    let c = run(
+        "p2-w1-f10",
+        PipelineOptions {
+            seed: 3,
+            sim_seed: 10,
+            ..quick()
+        },
+    );
+    assert_eq!(a.to_json()["plan"], c.to_json()["plan"]);
+    assert_ne!(a.to_json()["simulation"], c.to_json()["simulation"]);
+}
+
+#[test]
+fn an_infeasible_instance_is_proved_so() {
+    // 4 activities of up to 70 s per picture do not fit the 150 s horizon (DESIGN §7).
+    let inst = generate(RoverParams {
+        pictures: 1,
+        windows: 1,
+        flex: 60,
+    })
+    .unwrap();
+    let r = Pipeline::new(quick()).run_sources(
+        &SourceFile::new("rover.ddl", inst.domain_text),
+        &SourceFile::new("rover.pdl", inst.problem_text),
+    );
+    assert_eq!(r.exit_code(), 1, "{}", render_text(&r));
+    assert_eq!(r.plan.as_ref().unwrap().status, PlanStatus::NoPlan);
+    assert_eq!(stages(&r).last(), Some(&Stage::Plan));
+    assert!(r.errors.is_empty());
+}
+
+#[test]
+fn a_planning_limit_exits_3() {
+    let r = run(
+        "p5-w4-f20",
+        PipelineOptions {
+            plan_timeout: Some(Duration::from_millis(1)),
+            ..quick()
+        },
+    );
+    assert_eq!(r.exit_code(), 3);
+    assert_eq!(r.plan.as_ref().unwrap().status, PlanStatus::Limit);
+    assert_eq!(r.stage(Stage::Plan).unwrap().status, StageStatus::Limit);
+}
+
+#[test]
+fn bad_input_exits_2_with_locations() {
+    let (d, p) = rover("p1-w1-f10");
+    let domain = std::fs::read_to_string(d).unwrap();
+    let problem = std::fs::read_to_string(p).unwrap();
+    // A syntax error in the problem.
+    let r = Pipeline::new(quick()).run_sources(
+        &SourceFile::new("d.ddl", domain.clone()),
+        &SourceFile::new("p.pdl", "PROBLEM P (DOMAIN ROVER) {\n  oops\n".to_string()),
+    );
+    assert_eq!(r.exit_code(), 2);
+    assert_eq!(
+        r.stage(Stage::Parse).unwrap().status,
+        StageStatus::InputError
+    );
+    let diag = r
+        .diagnostics
+        .iter()
+        .find(|d| d.severity == "error")
+        .unwrap();
+    assert_eq!((diag.file.as_str(), diag.line), ("p.pdl", 2));
+    assert!(render_text(&r).contains("p.pdl:2:"), "{}", render_text(&r));
+    // A semantic error in the domain: an unknown successor value.
+    let bad = domain.replacen("MEETS {", "MEETS { NoSuchValue();", 1);
+    let r = Pipeline::new(quick()).run_sources(
+        &SourceFile::new("d.ddl", bad),
+        &SourceFile::new("p.pdl", problem),
+    );
+    assert_eq!(r.exit_code(), 2);
+    assert_eq!(
+        r.stage(Stage::Check).unwrap().status,
+        StageStatus::InputError
+    );
+    assert!(r
+        .diagnostics
+        .iter()
+        .any(|d| d.file == "d.ddl" && d.line > 0 && d.message.contains("NoSuchValue")));
+    // An unreadable file is the one `Err`.
+    let e = Pipeline::new(quick())
+        .run("/nonexistent.ddl".as_ref(), "/nonexistent.pdl".as_ref())
+        .unwrap_err();
+    assert_eq!(e.exit_code(), 2);
+    assert!(e.to_string().contains("cannot read /nonexistent.ddl"));
+}
