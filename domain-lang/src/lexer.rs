@@ -301,40 +301,11 @@ fn lex_into<const GRAMMAR: bool>(
     } else {
         0
     };
-    let mut unknown_start: Option<usize> = None;
-
-    let flush_unknown =
-        |start: Option<usize>, end: usize, tokens: &mut Vec<Token>, diags: &mut Vec<Diagnostic>| {
-            if let Some(s) = start {
-                let span = Span::new(s as u32, end as u32);
-                tokens.push(Token {
-                    kind: TokenKind::Unknown,
-                    span,
-                });
-                let shown = &text[s..end];
-                let msg = if shown.chars().count() == 1 {
-                    format!("unknown character `{}`", shown.escape_debug())
-                } else {
-                    format!(
-                        "unknown characters `{}`",
-                        truncate(shown, 20).escape_debug()
-                    )
-                };
-                diags.push(
-                    Diagnostic::error(codes::UNKNOWN_CHARACTER, msg, span)
-                        .with_label("not part of the DDL.3 language"),
-                );
-            }
-        };
-
     while i < n {
         let b = bytes[i];
         let start = i;
         let class = CLASS[b as usize];
         if class == SPACE {
-            if unknown_start.is_some() {
-                flush_unknown(unknown_start.take(), start, tokens, diagnostics);
-            }
             i += 1;
             while i < n && CLASS[bytes[i] as usize] == SPACE {
                 i += 1;
@@ -417,17 +388,11 @@ fn lex_into<const GRAMMAR: bool>(
                 }
             }
             _ => {
-                // Unknown (a lone `/` included): advance one whole character and extend
-                // the pending run.
-                let ch_len = text[i..].chars().next().map_or(1, char::len_utf8);
-                i += ch_len;
-                unknown_start.get_or_insert(start);
+                i = unknown_end(text, bytes, i);
+                unknown(text, start, i, tokens, diagnostics);
                 continue;
             }
         };
-        if unknown_start.is_some() {
-            flush_unknown(unknown_start.take(), start, tokens, diagnostics);
-        }
         let span = Span::new(start as u32, i as u32);
         tokens.push(Token { kind, span });
         if GRAMMAR && !kind.is_trivia() {
@@ -443,7 +408,50 @@ fn lex_into<const GRAMMAR: bool>(
             });
         }
     }
-    flush_unknown(unknown_start.take(), n, tokens, diagnostics);
+}
+
+/// The end of the run of characters from `i` that start no token (a `/` starting no
+/// comment included) and are not blanks.
+fn unknown_end(text: &str, bytes: &[u8], mut i: usize) -> usize {
+    let n = bytes.len();
+    while i < n {
+        match CLASS[bytes[i] as usize] {
+            0 => {}
+            SLASH if !(i + 1 < n && matches!(bytes[i + 1], b'/' | b'*')) => {}
+            _ => break,
+        }
+        // One whole character (spans never cut one).
+        i += text[i..].chars().next().map_or(1, char::len_utf8);
+    }
+    i.min(n)
+}
+
+/// Report the unknown characters `start..end` as one token and one diagnostic.
+fn unknown(
+    text: &str,
+    start: usize,
+    end: usize,
+    tokens: &mut Vec<Token>,
+    diagnostics: &mut Vec<Diagnostic>,
+) {
+    let span = Span::new(start as u32, end as u32);
+    tokens.push(Token {
+        kind: TokenKind::Unknown,
+        span,
+    });
+    let shown = &text[start..end];
+    let msg = if shown.chars().count() == 1 {
+        format!("unknown character `{}`", shown.escape_debug())
+    } else {
+        format!(
+            "unknown characters `{}`",
+            truncate(shown, 20).escape_debug()
+        )
+    };
+    diagnostics.push(
+        Diagnostic::error(codes::UNKNOWN_CHARACTER, msg, span)
+            .with_label("not part of the DDL.3 language"),
+    );
 }
 
 /// At most `max` characters of `s`, with `…` when cut.

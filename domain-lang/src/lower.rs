@@ -440,6 +440,8 @@ impl Cx {
 
     /// Lower a parameter constraint whose variables `resolve` maps to slots and types.
     /// Returns `Ok(None)` for a constant constraint that always holds (warned).
+    // Out of line: inlined into the loops of `meets` it made them slower (callgrind).
+    #[inline(never)]
     fn constraint<P: Copy + Ord>(
         &mut self,
         dom: &Domain,
@@ -610,6 +612,8 @@ fn plain_atom(e: &ast::Expr) -> Option<&Atom> {
     }
 }
 
+// Out of line, like `Cx::constraint`: the cold half of it.
+#[inline(never)]
 fn enum_constraint<P: Copy>(
     dom: &Domain,
     c: &ast::ParamConstraint,
@@ -1406,7 +1410,7 @@ impl DomainLowerer {
                         ),
                 );
             }
-            if let Some((first, _)) = head_vars.iter().find(|(x, _)| x.text == a.var.text) {
+            if let Some((first, _)) = head_vars.iter().find(|(x, _)| same(&x.text, &a.var.text)) {
                 self.cx.push(
                     Diagnostic::error(
                         "E0206",
@@ -1501,11 +1505,11 @@ impl DomainLowerer {
                 // A head variable or an earlier argument of the same successor: equality.
                 let earlier = head_vars
                     .iter()
-                    .find(|(x, _)| x.text == a.var.text)
+                    .find(|(x, _)| same(&x.text, &a.var.text))
                     .map(|&(_, i)| (TransitionParam::From(i), from_params[i as usize]))
                     .or_else(|| {
                         vars.iter()
-                            .find(|(x, _): &&(&ast::Var, u32)| x.text == a.var.text)
+                            .find(|(x, _): &&(&ast::Var, u32)| same(&x.text, &a.var.text))
                             .map(|&(_, i)| (TransitionParam::To(i), to_params[i as usize]))
                     });
                 match earlier {
@@ -1531,20 +1535,21 @@ impl DomainLowerer {
             let cvars = constraint_vars(c);
             for s in succs.iter_mut() {
                 let known = |name: &str| {
-                    head_vars.iter().any(|(x, _)| x.text == name)
-                        || s.vars.iter().any(|(x, _)| x.text == name)
+                    head_vars.iter().any(|(x, _)| same(&x.text, name))
+                        || s.vars.iter().any(|(x, _)| same(&x.text, name))
                 };
                 if !cvars.iter().all(|v| known(v.text.as_str())) {
                     continue;
                 }
                 let to_params = &self.dom.values[s.to].params;
                 let mut resolve = |var: &ast::Var| {
-                    if let Some(&(_, i)) = head_vars.iter().find(|(x, _)| x.text == var.text) {
+                    if let Some(&(_, i)) = head_vars.iter().find(|(x, _)| same(&x.text, &var.text))
+                    {
                         return Some((TransitionParam::From(i), from_params[i as usize]));
                     }
                     s.vars
                         .iter()
-                        .find(|(x, _)| x.text == var.text)
+                        .find(|(x, _)| same(&x.text, &var.text))
                         .map(|&(_, j)| (TransitionParam::To(j), to_params[j as usize]))
                 };
                 match self.cx.constraint(&self.dom, c, &mut resolve, &[]) {
@@ -1579,7 +1584,7 @@ impl DomainLowerer {
         let known = |name: &str| {
             head.iter()
                 .chain(succs.iter().flat_map(|s| s.iter()))
-                .any(|(x, _)| x.text == name)
+                .any(|(x, _)| same(&x.text, name))
         };
         let all: Vec<&str> = head
             .iter()
@@ -1872,7 +1877,10 @@ struct SyncScope {
 
 impl SyncScope {
     fn get(&self, v: &ast::Var) -> Option<(SyncParam, ParamTypeId)> {
-        self.vars.iter().find(|x| x.0 == v.text).map(|x| (x.1, x.2))
+        self.vars
+            .iter()
+            .find(|x| same(&x.0, &v.text))
+            .map(|x| (x.1, x.2))
     }
     fn names(&self) -> Vec<&str> {
         self.vars.iter().map(|x| x.0.as_str()).collect()
@@ -1892,6 +1900,14 @@ fn var_type_clash(dom: &Domain, v: &ast::Var, a: ParamTypeId, b: ParamTypeId) ->
         "expected a parameter of type `{}`",
         dom.param_types[a].name
     ))
+}
+
+/// Whether two names are equal. Names of variables are a few bytes long: a comparison in
+/// line beats a call to `memcmp`, and lowering compares names in its inner loops.
+#[inline]
+fn same(a: &str, b: &str) -> bool {
+    let (a, b) = (a.as_bytes(), b.as_bytes());
+    a.len() == b.len() && a.iter().zip(b).all(|(x, y)| x == y)
 }
 
 fn constraint_vars(c: &ast::ParamConstraint) -> SmallVec<[&ast::Var; 4]> {

@@ -14,6 +14,7 @@
 //!   ([`SyncParam`]), or the problem's variables ([`ProblemVarId`]).
 
 use crate::fxhash::FxHashMap;
+use smallvec::SmallVec;
 use std::fmt;
 use std::marker::PhantomData;
 use std::ops::{Index, IndexMut};
@@ -198,13 +199,21 @@ pub struct Domain {
     pub(crate) names: NameIndex,
 }
 
+fn name_hash(name: &str) -> u64 {
+    use std::hash::Hasher;
+    let mut h = crate::fxhash::FxHasher::default();
+    h.write(name.as_bytes());
+    h.finish()
+}
+
 /// Name lookups of a domain (built by lowering, in step with the vectors).
 #[derive(Clone, Debug, Default)]
 pub(crate) struct NameIndex {
     pub(crate) component_types: FxHashMap<String, ComponentTypeId>,
     pub(crate) components: FxHashMap<String, ComponentId>,
-    /// Per component type: its values sorted by name, for binary search (no name copies).
-    pub(crate) values: Vec<Vec<ValueId>>,
+    /// (component type, Fx hash of a value name) → the values of that type with a name of
+    /// that hash (one but for a collision). Keyed by hash so no name is copied.
+    pub(crate) values: FxHashMap<(ComponentTypeId, u64), SmallVec<[ValueId; 1]>>,
 }
 
 /// The planning horizon and time resolution.
@@ -607,11 +616,12 @@ impl Domain {
 
     /// The value named `name` of component type `ty`.
     pub fn value_by_name(&self, ty: ComponentTypeId, name: &str) -> Option<ValueId> {
-        let sorted = self.names.values.get(ty.index())?;
-        sorted
-            .binary_search_by(|&v| self.values[v].name.as_str().cmp(name))
-            .ok()
-            .map(|i| sorted[i])
+        self.names
+            .values
+            .get(&(ty, name_hash(name)))?
+            .iter()
+            .copied()
+            .find(|&v| self.values[v].name == name)
     }
 
     /// The timeline `component.timeline`.
@@ -735,13 +745,12 @@ impl Domain {
 
     /// Register a component type (and its values) in the vectors and the name index.
     pub(crate) fn push_component_type(&mut self, t: ComponentType) -> ComponentTypeId {
-        let mut sorted = t.values.clone();
-        sorted.sort_unstable_by(|&a, &b| self.values[a].name.cmp(&self.values[b].name));
-        self.names.values.push(sorted);
-        self.names.component_types.insert(
-            t.name.clone(),
-            ComponentTypeId::from_index(self.component_types.len()),
-        );
+        let id = ComponentTypeId::from_index(self.component_types.len());
+        for &v in &t.values {
+            let key = (id, name_hash(&self.values[v].name));
+            self.names.values.entry(key).or_default().push(v);
+        }
+        self.names.component_types.insert(t.name.clone(), id);
         self.component_types.push(t)
     }
 

@@ -57,3 +57,28 @@ fn parse_and_lower_one_megabyte_domain() {
     }
     report("parse+lower", text.len(), rounds, t);
 }
+
+#[test]
+#[ignore = "measurement, run by hand"]
+fn parse_and_lower_gecko() {
+    // The largest corpus domain, as in the `gecko_28KB` group of the lower bench.
+    let Some(dir) = syntax_support::corpus_dir() else {
+        return;
+    };
+    let path = dir.join("gecko__gecko.ddl");
+    let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    let p = parse(&text);
+    let (dom, diags) = lower_domain(p.file.domain.as_ref().expect("a domain"));
+    assert!(
+        dom.is_some() && !diags.iter().any(|d| d.is_error()),
+        "{diags:?}"
+    );
+    // Many rounds even under valgrind: one round of a 28 KB file is too short to time.
+    let rounds = rounds() * 30;
+    let t = Instant::now();
+    for _ in 0..rounds {
+        let p = parse(std::hint::black_box(&text));
+        std::hint::black_box(lower_domain(p.file.domain.as_ref().expect("a domain")));
+    }
+    report("parse+lower", text.len(), rounds, t);
+}
