@@ -42,23 +42,20 @@ fn predicted_feasible(n: u32, f: u32) -> bool {
     n <= 2 || f < 20
 }
 
-/// Every instance predicted feasible that the planner answers in well under a second gets a
-/// validated DC plan: 47 of 48. The slow one (p5-w4-f10: beyond 10 s) is measured by the bench.
+/// Every instance predicted feasible (48 of 60) gets a validated DC plan.
 #[test]
 fn rover_instances_get_validated_dc_plans() {
-    let slow = ["p5-w4-f10"];
     let mut names = Vec::new();
     for n in 1..=5 {
         for w in 1..=4 {
             for f in [0, 10, 20] {
-                let name = format!("p{n}-w{w}-f{f}");
-                if predicted_feasible(n, f) && !slow.contains(&name.as_str()) {
-                    names.push(name);
+                if predicted_feasible(n, f) {
+                    names.push(format!("p{n}-w{w}-f{f}"));
                 }
             }
         }
     }
-    assert_eq!(names.len(), 47);
+    assert_eq!(names.len(), 48);
     for name in names {
         let dir = common::workspace_root().join("problems/rover").join(&name);
         match run(&dir) {
@@ -68,43 +65,25 @@ fn rover_instances_get_validated_dc_plans() {
     }
 }
 
-/// The infeasible instances with 3 pictures are proved so: the search space is exhausted
-/// (40–75 thousand nodes, ~1–2 s each in release; ignored in debug builds, where they take
-/// minutes). With 4 and 5 pictures exhaustion takes beyond 10 s: see the bench.
+/// Every instance predicted infeasible (3–5 pictures with 20 s of tolerance, 12 of 60) is
+/// proved so: the search space is exhausted (1–3 thousand nodes each), never cut by a limit,
+/// and never answered with a plan.
 #[test]
-#[cfg_attr(debug_assertions, ignore = "exhaustion takes minutes in debug builds")]
-fn three_picture_rover_instances_with_20s_tolerance_are_proved_infeasible() {
-    for w in 1..=4 {
-        let name = format!("p3-w{w}-f20");
-        assert!(!predicted_feasible(3, 20));
-        let dir = common::workspace_root().join("problems/rover").join(&name);
-        let opts = Options {
-            time_limit: Some(std::time::Duration::from_secs(60)),
-            node_limit: Some(500_000),
-            ..Options::default()
-        };
-        match run_with(&dir, &opts) {
-            Outcome::Exhausted { .. } => {}
-            other => panic!("{name}: {other:?}"),
-        }
-    }
-}
-
-/// No plan is ever returned for an instance predicted infeasible (with 4 and 5 pictures the
-/// search is cut by a node limit: the answer must be a limit or exhaustion, never a plan).
-#[test]
-fn no_plan_for_infeasible_rover_instances() {
-    for n in 4..=5 {
+fn rover_instances_with_20s_tolerance_from_3_pictures_are_proved_infeasible() {
+    for n in 3..=5 {
         for w in 1..=4 {
             let name = format!("p{n}-w{w}-f20");
             assert!(!predicted_feasible(n, 20));
             let dir = common::workspace_root().join("problems/rover").join(&name);
             let opts = Options {
-                node_limit: Some(5_000),
+                time_limit: Some(std::time::Duration::from_secs(120)),
+                node_limit: Some(50_000),
                 ..Options::default()
             };
             match run_with(&dir, &opts) {
-                Outcome::Exhausted { .. } | Outcome::Limit { .. } => {}
+                Outcome::Exhausted {
+                    non_dc_candidate, ..
+                } => assert!(!non_dc_candidate, "{name}: pruned before any candidate"),
                 other => panic!("{name}: {other:?}"),
             }
         }

@@ -13,7 +13,11 @@
 //! 1. *placement* of an unscheduled token (a fact, goal, or expanded target): one branch per
 //!    open gap of its timeline, left to right (earliest first). Placing also posts the least
 //!    time the successor graph needs to go from the previous value to this one and on to the
-//!    next (zero for an allowed succession);
+//!    next (zero for an allowed succession). Facts are placed first, then goals top-down in
+//!    the synchronization hierarchy (a goal whose rules pull in other timelines' tokens before
+//!    those tokens' own goals); an expanded target is placed right after its rule is applied,
+//!    unless the rule puts it after the trigger's end (a future obligation: it waits at the
+//!    back of the agenda), so that side choices come after the choices that fail;
 //! 2. *justification* of a token whose value triggers a synchronization: one branch per
 //!    alternative rule; then each target in order: unify with a compatible token (same
 //!    timeline and value; earliest first) unless `<!>`, or expand a new token unless `<?>`.
@@ -29,7 +33,8 @@
 //!    (shortest first, interior values distinct, at most [`Options::max_gap_path`] fillers),
 //!    with the transitions' parameter constraints; the first token is tied to the origin and the
 //!    last one made to end at or after the horizon the same way (a timeline covers the whole
-//!    horizon, and nature is never cut short by it). Fillers are justified like any token.
+//!    horizon, and nature is never cut short by it). Fillers are justified like any token,
+//!    at once (their synchronizations tie timelines together: fail first).
 //! 4. at a leaf, parameters left open are grounded (smallest values first), the plan is built,
 //!    and (unless [`Options::allow_non_dc`]) checked for dynamic controllability; a non-DC
 //!    candidate is a failure and the search backtracks.
@@ -343,6 +348,31 @@ fn scenario(v: &domain_lang::model::Value) -> MInterval {
     }
 }
 
+/// Per timeline, its depth in the synchronization hierarchy: 0 for timelines no rule targets,
+/// else one more than the deepest timeline whose values' rules target it (cycles are cut:
+/// a depth never exceeds the number of timelines).
+fn sync_ranks(d: &Domain) -> Vec<usize> {
+    let n = d.timelines.len();
+    let mut rank = vec![0usize; n];
+    for _ in 0..n {
+        let mut changed = false;
+        for r in d.sync_rules.iter() {
+            let from = d.synchronizations[r.sync].timeline.index();
+            for t in &r.targets {
+                let to = t.timeline.index();
+                if to != from && rank[to] < rank[from] + 1 && rank[from] + 1 < n {
+                    rank[to] = rank[from] + 1;
+                    changed = true;
+                }
+            }
+        }
+        if !changed {
+            break;
+        }
+    }
+    rank
+}
+
 fn conv(i: MInterval) -> Interval {
     let c = |b: Bound| match b {
         Bound::NegInf => ExtTime::NegInf,
@@ -517,6 +547,7 @@ impl Search<'_> {
         };
         // Observations: chained per external timeline in order of their start windows.
         let mut obs: Vec<Vec<usize>> = vec![Vec::new(); ntl];
+        let mut places: Vec<u32> = Vec::new();
         for (pid, pt) in p.tokens.iter_enumerated() {
             let args: Args = pt.args.iter().map(|a| VarId(a.0)).collect();
             let role = match pt.kind {
@@ -575,8 +606,17 @@ impl Search<'_> {
             {
                 return None;
             }
-            st.agenda.push_back(Flaw::Place(idx));
+            places.push(idx);
         }
+        // Facts first (their windows pin them), then goals top-down in the synchronization
+        // hierarchy: the tokens that pull in the most of the plan are placed first, so that
+        // their consequences fail early and side choices (lower timelines) come last.
+        let rank = sync_ranks(d);
+        places.sort_by_key(|&i| {
+            let t = &st.toks[i as usize];
+            (t.role != TokenRole::Fact, rank[t.tl.index()])
+        });
+        st.agenda.extend(places.into_iter().map(Flaw::Place));
         for (tl, list) in obs.iter_mut().enumerate() {
             if list.is_empty() {
                 continue;
@@ -886,9 +926,27 @@ impl Search<'_> {
         let r = &d.sync_rules[rule];
         let k = assigned.len();
         if k == r.targets.len() {
-            // Schedule the new targets right away: their placement constraints prune early.
-            for &c in created.iter().rev() {
-                st.agenda.push_front(Flaw::Place(c));
+            // Schedule the new targets that overlap the trigger right away: their placement
+            // constraints prune early. Those the rule puts after the trigger's end (its future
+            // obligations) wait at the back of the agenda: earliest first.
+            let later: Vec<bool> = (0..created.len())
+                .map(|i| {
+                    let k = assigned
+                        .iter()
+                        .position(|&a| a == created[i])
+                        .expect("assigned");
+                    self.after_trigger(rule, k as u32)
+                })
+                .collect();
+            for (i, &c) in created.iter().enumerate().rev() {
+                if !later[i] {
+                    st.agenda.push_front(Flaw::Place(c));
+                }
+            }
+            for (i, &c) in created.iter().enumerate() {
+                if later[i] {
+                    st.agenda.push_back(Flaw::Place(c));
+                }
             }
             return self.dfs(st);
         }
@@ -955,6 +1013,18 @@ impl Search<'_> {
             }
         }
         Ok(None)
+    }
+
+    /// Whether the rule makes its target `k` start at or after the trigger's end.
+    fn after_trigger(&self, rule: SyncRuleId, k: u32) -> bool {
+        use domain_lang::model::TokenRef as R;
+        self.d.sync_rules[rule].temporal.iter().any(|c| {
+            c.from.token == R::Trigger
+                && c.from.point == Point::End
+                && c.to.token == R::Target(k)
+                && c.to.point == Point::Start
+                && c.bounds.lb >= Bound::ZERO
+        })
     }
 
     /// An inner gap between two placed tokens whose completion is unique in the value graph
@@ -1154,7 +1224,10 @@ impl Search<'_> {
             }
             prev_end = Some(st.toks[f as usize].end);
             chain.push(f);
-            st.agenda.push_back(Flaw::Justify(f));
+        }
+        // Fillers' synchronizations right away (fail first): they tie timelines together.
+        for &f in chain.iter().rev() {
+            st.agenda.push_front(Flaw::Justify(f));
         }
         // Transition constraints along left → fillers → right.
         let mut seqs: Vec<u32> = Vec::new();
