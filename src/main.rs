@@ -63,7 +63,7 @@ enum Command {
         /// Planning time limit in seconds (default 60).
         #[arg(long)]
         timeout: Option<f64>,
-        /// Time limit of one game solve in seconds (default 5).
+        /// Time limit of one game solve in seconds (default 3).
         #[arg(long)]
         game_timeout: Option<f64>,
         /// Symbolic-state limit of one game solve (default 1000000).

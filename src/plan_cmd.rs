@@ -63,7 +63,7 @@ pub struct PlanRequest {
     pub optimal: bool,
     /// Skip the game route.
     pub no_game: bool,
-    /// Time limit of one game solve in seconds (default 5).
+    /// Time limit of one game solve in seconds (default 3).
     pub game_timeout: Option<f64>,
     /// Symbolic-state limit of one game solve.
     pub max_states: Option<usize>,

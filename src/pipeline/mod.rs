@@ -130,7 +130,7 @@ impl Default for PipelineOptions {
             node_limit: None,
             allow_non_dc: false,
             game: true,
-            game_timeout: Some(Duration::from_secs(5)),
+            game_timeout: Some(Duration::from_secs(3)),
             max_states: 1_000_000,
             optimal: false,
             runs: 20,
@@ -996,6 +996,7 @@ fn game_stage(run: &mut Run<'_>, domain: &Domain, plan: &Plan, native: bool) -> 
     let solved = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
         tga::game::solve(&net, &query, &solve_opts)
             .map(|g| (g.verdict(), g.stats().symbolic_states))
+            .map_err(|e| e.to_string())
     }));
     let (verdict, states) = match solved {
         Ok(Ok(x)) => x,
@@ -1003,7 +1004,7 @@ fn game_stage(run: &mut Run<'_>, domain: &Domain, plan: &Plan, native: bool) -> 
             run.report
                 .errors
                 .push(format!("BUG: the game solver rejects the model: {e}"));
-            run.end(Stage::DcGame, StageStatus::Bug, e.to_string());
+            run.end(Stage::DcGame, StageStatus::Bug, e);
             return false;
         }
         Err(panic) => {

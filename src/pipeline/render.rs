@@ -36,6 +36,7 @@ fn stage_label(s: Stage) -> &'static str {
 fn time(s: Option<f64>) -> String {
     match s {
         None => "-".into(),
+        Some(s) if s < 1e-3 => format!("{:.0} µs", s * 1e6),
         Some(s) if s < 1.0 => format!("{:.1} ms", s * 1000.0),
         Some(s) => format!("{s:.2} s"),
     }
@@ -134,12 +135,14 @@ fn verdicts(r: &PipelineReport) -> Vec<String> {
             s.random.mean, s.random.sd, s.random.runs, s.random.min, s.random.max
         ));
         out.push(format!(
-            "worst-case duration: {:.3} observed (latest nature {:.3}, {} adversarial runs); bound {} from the plan windows",
+            "worst-case duration: {:.3} observed (latest nature {:.3}, {} adversarial runs); {}",
             s.worst_observed,
             s.latest.max,
             s.adversarial.runs,
-            s.worst_bound
-                .map_or("none (unbounded)".to_string(), |b| format!("≤ {b}"))
+            s.worst_bound.map_or(
+                "no bound from the plan windows (a last token may start arbitrarily late)".into(),
+                |b| format!("bound ≤ {b} from the plan windows")
+            )
         ));
         out.push(format!(
             "violations: {} over {} simulated runs",
