@@ -619,7 +619,7 @@ pub struct AtClause {
     /// The `AT` keyword.
     pub kw: Span,
     /// The ranges as written.
-    pub ranges: SmallVec<[Range; 3]>,
+    pub ranges: Vec<Range>,
 }
 
 /// `[from] KEYWORD bounds* to` (without `;`). Without `from`, the relation starts at the
@@ -740,7 +740,39 @@ impl RelationKind {
 
     /// The relation a keyword names (exact, case-sensitive).
     pub fn from_keyword(s: &str) -> Option<RelationKind> {
-        RelationKind::ALL.into_iter().find(|k| k.keyword() == s)
+        use RelationKind::*;
+        // A `match` (dispatching on the length first), not a scan of `ALL`: the lexer asks
+        // this of every upper-case word.
+        Some(match s {
+            "MEETS" => Meets,
+            "MET-BY" => MetBy,
+            "BEFORE" => Before,
+            "AFTER" => After,
+            "EQUALS" => Equals,
+            "STARTS" => Starts,
+            "STARTED-BY" => StartedBy,
+            "FINISHES" => Finishes,
+            "FINISHED-BY" => FinishedBy,
+            "DURING" => During,
+            "CONTAINS" => Contains,
+            "OVERLAPS" => Overlaps,
+            "OVERLAPPED-BY" => OverlappedBy,
+            "STARTS-AT" => StartsAt,
+            "ENDS-AT" => EndsAt,
+            "AT-START" => AtStart,
+            "AT-END" => AtEnd,
+            "BEFORE-START" => BeforeStart,
+            "AFTER-END" => AfterEnd,
+            "START-START" => StartStart,
+            "START-END" => StartEnd,
+            "END-START" => EndStart,
+            "END-END" => EndEnd,
+            "CONTAINS-START" => ContainsStart,
+            "CONTAINS-END" => ContainsEnd,
+            "STARTS-DURING" => StartsDuring,
+            "ENDS-DURING" => EndsDuring,
+            _ => return None,
+        })
     }
 
     /// How many bound ranges the original DDL.3 grammar requires after this keyword.

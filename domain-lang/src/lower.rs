@@ -298,7 +298,7 @@ impl Cx {
     /// Mark the variables of a decision that failed to resolve.
     fn break_args(&mut self, d: &ast::Decision) {
         self.broken
-            .extend(d.args.iter().map(|a| a.var.text.to_string()));
+            .extend(d.args.iter().map(|a| a.var.text.as_str().to_owned()));
     }
 
     /// A number as a bound; large literals are reported.
@@ -979,7 +979,7 @@ impl DomainLowerer {
         };
         DomainLowerer {
             cx: Cx::default(),
-            dom: Domain::new(ast.name.text.to_string(), tm, ast.name.span),
+            dom: Domain::new(ast.name.text.as_str().to_owned(), tm, ast.name.span),
             param_type_names: HashMap::default(),
         }
     }
@@ -1067,7 +1067,7 @@ impl DomainLowerer {
             );
         }
         self.dom.temporal_module = TemporalModule {
-            name: tm.name.text.to_string(),
+            name: tm.name.text.as_str().to_owned(),
             origin: origin.unwrap_or(0),
             horizon: horizon.unwrap_or(0),
             resolution: resolution.unwrap_or(0),
@@ -1097,7 +1097,7 @@ impl DomainLowerer {
                     spans.insert(&v.text, v.span);
                     let ordinal = symbols.len() as u32;
                     symbols.push(self.dom.symbols.push(Symbol {
-                        name: v.text.to_string(),
+                        name: v.text.as_str().to_owned(),
                         ty: id,
                         ordinal,
                     }));
@@ -1106,11 +1106,12 @@ impl DomainLowerer {
             }
         };
         self.dom.param_types.push(ParamType {
-            name: p.name.text.to_string(),
+            name: p.name.text.as_str().to_owned(),
             kind,
             span: p.name.span,
         });
-        self.param_type_names.insert(p.name.text.to_string(), id);
+        self.param_type_names
+            .insert(p.name.text.as_str().to_owned(), id);
     }
 
     fn lookup_param_type(&mut self, name: &ast::Ident) -> Option<ParamTypeId> {
@@ -1167,7 +1168,7 @@ impl DomainLowerer {
                         .filter_map(|p| self.lookup_param_type(p))
                         .collect();
                     if params.len() != sig.param_types.len() {
-                        self.cx.broken.insert(sig.name.text.to_string());
+                        self.cx.broken.insert(sig.name.text.as_str().to_owned());
                         continue;
                     }
                     seen.insert(&sig.name.text, sig.span);
@@ -1177,7 +1178,7 @@ impl DomainLowerer {
                         Controllability::Controllable
                     };
                     values.push(self.dom.values.push(Value {
-                        name: sig.name.text.to_string(),
+                        name: sig.name.text.as_str().to_owned(),
                         component_type: id,
                         params,
                         controllability,
@@ -1193,7 +1194,7 @@ impl DomainLowerer {
             ast::CompTypeDef::Resource(r) => self.resource(id, t, r)?,
         };
         self.dom.push_component_type(ComponentType {
-            name: t.name.text.to_string(),
+            name: t.name.text.as_str().to_owned(),
             kind,
             values,
             span: t.name.span,
@@ -1646,7 +1647,7 @@ impl DomainLowerer {
                 "",
                 names.iter().map(String::as_str),
             );
-            self.cx.broken.insert(c.name.text.to_string());
+            self.cx.broken.insert(c.name.text.as_str().to_owned());
             return;
         };
         let id = ComponentId::from_index(self.dom.components.len());
@@ -1662,7 +1663,7 @@ impl DomainLowerer {
             }
             let tags: Vec<String> = t.tags.iter().map(|f| f.text().to_string()).collect();
             timelines.push(self.dom.timelines.push(Timeline {
-                name: t.name.text.to_string(),
+                name: t.name.text.as_str().to_owned(),
                 component: id,
                 kind: t.kind.keyword().to_string(),
                 external: tags.iter().any(|t| t == "uncontrollable"),
@@ -1672,7 +1673,7 @@ impl DomainLowerer {
             }));
         }
         self.dom.push_component(Component {
-            name: c.name.text.to_string(),
+            name: c.name.text.as_str().to_owned(),
             ty,
             timelines,
             span: c.name.span,
@@ -1739,7 +1740,7 @@ impl DomainLowerer {
                     Some((ttl, resolve_value(&mut self.cx, &self.dom, ttl, &t.value)?))
                 });
             let Some((ttl, value)) = resolved else {
-                self.cx.broken.insert(t.label.text.to_string());
+                self.cx.broken.insert(t.label.text.as_str().to_owned());
                 self.cx.break_args(&t.value);
                 continue;
             };
@@ -1754,7 +1755,7 @@ impl DomainLowerer {
                 &vparams,
             );
             targets.push(SyncTarget {
-                label: t.label.text.to_string(),
+                label: t.label.text.as_str().to_owned(),
                 timeline: ttl,
                 value,
                 mode,
@@ -1855,9 +1856,9 @@ impl DomainLowerer {
                         self.cx.push(var_type_clash(&self.dom, &a.var, ty_q, ty));
                     }
                 }
-                None => scope.vars.push((a.var.text.to_string(), p, ty)),
+                None => scope.vars.push((a.var.text.as_str().to_owned(), p, ty)),
             }
-            names.push(a.var.text.to_string());
+            names.push(a.var.text.as_str().to_owned());
         }
         names
     }
@@ -1939,8 +1940,8 @@ impl<'d> ProblemLowerer<'d> {
             cx: Cx::default(),
             dom,
             prob: Problem {
-                name: ast.name.text.to_string(),
-                domain: ast.domain.text.to_string(),
+                name: ast.name.text.as_str().to_owned(),
+                domain: ast.domain.text.as_str().to_owned(),
                 origin: tm.origin,
                 horizon: tm.horizon,
                 tokens: IdVec::new(),
@@ -2064,7 +2065,7 @@ impl<'d> ProblemLowerer<'d> {
         let value = tl.and_then(|tl| resolve_value(&mut self.cx, self.dom, tl, &t.value));
         let window = self.window(t);
         let (Some(role), Some(tl), Some(value), Some(window)) = (role, tl, value, window) else {
-            self.cx.broken.insert(t.label.text.to_string());
+            self.cx.broken.insert(t.label.text.as_str().to_owned());
             self.cx.break_args(&t.value);
             return None;
         };
@@ -2086,7 +2087,7 @@ impl<'d> ProblemLowerer<'d> {
             args.push(var);
         }
         Some(self.prob.tokens.push(ProblemToken {
-            label: t.label.text.to_string(),
+            label: t.label.text.as_str().to_owned(),
             kind,
             timeline: tl,
             value,
@@ -2147,7 +2148,7 @@ impl<'d> ProblemLowerer<'d> {
             binding: None,
             span: v.span,
         });
-        self.var_names.insert(v.text.to_string(), id);
+        self.var_names.insert(v.text.as_str().to_owned(), id);
         Some(id)
     }
 

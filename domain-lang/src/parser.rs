@@ -1135,7 +1135,7 @@ impl<'t> Parser<'t> {
         let value = self.decision()?;
         let at = if self.at_kw(Keyword::At) {
             let kw = self.bump().span;
-            let mut ranges = SmallVec::new();
+            let mut ranges = Vec::new();
             while self.at(TokenKind::LBracket) {
                 ranges.push(self.range()?);
             }
