@@ -266,3 +266,109 @@ fn bad_input_exits_2_with_locations() {
     assert_eq!(e.exit_code(), 2);
     assert!(e.to_string().contains("cannot read /nonexistent.ddl"));
 }
+
+/// One timeline, one uncontrollable move: small enough for the game to decide.
+const TINY_DOMAIN: &str = "DOMAIN TINY {
+	TEMPORAL_MODULE temporal_module = [0, 100], 100;
+	COMP_TYPE SingletonStateVariable ArmType (Idle(), Moving(), Done())
+	{
+		VALUE Idle() [1, +INF]
+		MEETS { Moving(); }
+		VALUE <u> Moving() [5, 10]
+		MEETS { Done(); }
+		VALUE Done() [1, +INF]
+		MEETS { Idle(); }
+	}
+	COMPONENT Arm {FLEXIBLE arm(primitive)} : ArmType;
+}
+";
+const TINY_PROBLEM: &str = "PROBLEM TINY_P (DOMAIN TINY)
+{
+	a0 <fact> Arm.arm.Idle() AT [0, 0] [1, +INF] [1, +INF];
+	g <goal> Arm.arm.Done() AT [0, +INF] [1, +INF] [1, +INF];
+}
+";
+
+#[test]
+fn a_decided_game_agrees_and_gives_the_time_optimal_bound() {
+    let r = Pipeline::new(PipelineOptions {
+        optimal: true,
+        ..quick()
+    })
+    .run_sources(
+        &SourceFile::new("tiny.ddl", TINY_DOMAIN.to_string()),
+        &SourceFile::new("tiny.pdl", TINY_PROBLEM.to_string()),
+    );
+    assert_eq!(r.exit_code(), 0, "{}", render_text(&r));
+    let g = r.game_dc.as_ref().unwrap();
+    assert_eq!(
+        (g.verdict, g.agrees, g.limit.as_deref()),
+        (Verdict::Winning, Some(true), None)
+    );
+    assert_eq!(r.stage(Stage::DcGame).unwrap().status, StageStatus::Ok);
+    let o = r.optimal.as_ref().unwrap();
+    assert_eq!(o.verdict, Verdict::Winning);
+    // The last token ends at the horizon: the goal cannot be forced earlier, and is by then.
+    let b = o.worst_case.unwrap();
+    assert_eq!((b.value, b.strict), (100, false));
+    let sim = r.simulation.as_ref().unwrap();
+    // Idle at least 1, Moving 5 to 10: Done starts in [6, ...], the dispatcher starts early.
+    assert!(sim.random.min >= 6.0 && sim.violations == 0, "{sim:?}");
+    assert!(stages(&r).contains(&Stage::Optimal));
+}
+
+#[test]
+fn without_a_winning_game_there_is_no_time_optimal_search() {
+    let r = run(
+        "p1-w1-f10",
+        PipelineOptions {
+            optimal: true,
+            ..quick()
+        },
+    );
+    assert_eq!(r.exit_code(), 0);
+    match r.game_dc.as_ref().unwrap().verdict {
+        Verdict::Unknown => {
+            assert_eq!(
+                r.stage(Stage::Optimal).unwrap().status,
+                StageStatus::Skipped
+            );
+            assert!(r.optimal.is_none());
+        }
+        v => {
+            assert_eq!(v, Verdict::Winning);
+            assert!(r.optimal.is_some());
+        }
+    }
+}
+
+#[test]
+fn a_non_dc_plan_is_refused_by_both_routes() {
+    let corpus = root().join("../shared/corpus/ddl3");
+    if !corpus.is_dir() {
+        assert_eq!(
+            std::env::var("KEEN_ALLOW_NO_CORPUS").as_deref(),
+            Ok("1"),
+            "corpus {} is absent",
+            corpus.display()
+        );
+        return;
+    }
+    let r = Pipeline::new(PipelineOptions {
+        allow_non_dc: true,
+        max_states: 20_000,
+        ..quick()
+    })
+    .run(
+        &corpus.join("satellite__dc__satellite_u10.ddl"),
+        &corpus.join("satellite__dc__satellite_u10_g1.pdl"),
+    )
+    .unwrap();
+    assert_eq!(r.exit_code(), 1, "{}", render_text(&r));
+    let n = r.native_dc.as_ref().unwrap();
+    assert!(!n.dynamically_controllable && n.conflict.is_some());
+    let g = r.game_dc.as_ref().unwrap();
+    assert_eq!((g.verdict, g.agrees), (Verdict::Losing, Some(true)));
+    assert!(r.errors.is_empty() && r.controller.is_none());
+    assert!(render_text(&r).contains("conflict cycle (value"));
+}

@@ -359,7 +359,11 @@ pub struct GameDcRecord {
 pub struct OptimalRecord {
     /// Its verdict (`unknown` when a limit stopped it).
     pub verdict: Verdict,
-    /// The least worst-case plan duration in plan units (rounded up from the game's grid).
+    /// The least time, in plan units (rounded up from the game's grid), by which the
+    /// controller can force the game's goal against every nature: every lane has executed its
+    /// last point, the end of each timeline's last token included. For a plan whose last
+    /// tokens end at the horizon this is the horizon; it is not the simulator's duration (the
+    /// start of the last tokens).
     pub worst_case: Option<TimeBound>,
 }
 
@@ -1128,7 +1132,7 @@ fn optimal_stage(
     let (status, summary) = match (&record.worst_case, record.verdict) {
         (Some(b), _) => (
             StageStatus::Ok,
-            format!("time-optimal worst-case duration {b}"),
+            format!("time-optimal: the game's goal is forced by time {b}"),
         ),
         (None, Verdict::Unknown) => (
             StageStatus::Limit,

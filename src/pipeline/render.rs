@@ -112,7 +112,7 @@ fn verdicts(r: &PipelineReport) -> Vec<String> {
     if let Some(o) = &r.optimal {
         out.push(match o.worst_case {
             Some(b) => format!(
-                "time-optimal (game): worst-case duration {b} ({})",
+                "time-optimal (game): every timeline's last token ended by time {b} ({})",
                 time(r.seconds(Stage::Optimal))
             ),
             None => format!("time-optimal (game): {:?}", o.verdict),
