@@ -213,11 +213,13 @@ enum Command {
         format: Format,
     },
     /// Build the plan controller: validate the plan, check dynamic controllability natively,
-    /// write controller.json (the STNU dispatcher over the dispatchable form).
+    /// write controller.json: the STNU dispatcher over the dispatchable form, or with
+    /// `--kind strategy` the winning strategy of the plan's timed game (the paper's controller).
     ///
-    /// Exit 0 written, 1 not DC (the conflict is printed) or invalid plan, 2 input errors.
+    /// Exit 0 written, 1 not DC (the conflict is printed), game lost or invalid plan, 2 input
+    /// errors, 3 the game solver reached --timeout.
     #[command(
-        after_help = "Example:\n  keen synthesize --domain rover.ddl --problem rover.pdl --plan plan.json --out controller.json"
+        after_help = "Example:\n  keen synthesize --domain rover.ddl --problem rover.pdl --plan plan.json --out controller.json\n  keen synthesize --kind strategy --timeout 30 --domain d.ddl --problem p.pdl --plan plan.json --out controller.json"
     )]
     Synthesize {
         /// Domain file.
@@ -232,6 +234,12 @@ enum Command {
         /// Where to write controller.json.
         #[arg(long)]
         out: std::path::PathBuf,
+        /// `dispatcher` (STNU dispatcher) or `strategy` (timed-game strategy).
+        #[arg(long, default_value = "dispatcher", value_parser = ["dispatcher", "strategy"])]
+        kind: String,
+        /// Time limit of the game solver for `--kind strategy`, seconds.
+        #[arg(long, default_value_t = 10)]
+        timeout: u64,
     },
     /// Play a controller against nature and check every plan constraint on each run.
     ///
@@ -469,8 +477,15 @@ fn run(cli: Cli) -> ExitCode {
             problem,
             plan,
             out,
+            kind,
+            timeout,
         } => {
-            let o = keen::exec::synthesize_command(&domain, &problem, &plan, &out);
+            let opts = keen::tga::game::SolveOptions {
+                timeout: Some(std::time::Duration::from_secs(timeout)),
+                ..Default::default()
+            };
+            let strategy = (kind == "strategy").then_some(&opts);
+            let o = keen::exec::synthesize_kind_command(&domain, &problem, &plan, &out, strategy);
             print!("{}", o.stdout);
             eprint!("{}", o.stderr);
             ExitCode::from(o.code)

@@ -5,8 +5,8 @@ use std::path::PathBuf;
 use std::process::{Command as Process, Stdio};
 
 use keen::exec::{
-    rover_plan, simulate, Controller, ControllerError, Executive, Nature, Observation,
-    ObservationKind, Step,
+    rover_plan, simulate, Controller, ControllerError, ControllerKind, Executive, Nature,
+    Observation, ObservationKind, Step,
 };
 use keen::rover::RoverParams;
 use planner::plan::{Controllability, Plan, TokenRole};
@@ -455,4 +455,355 @@ fn synthesize_cli_refuses_a_non_dc_plan_with_the_conflict() {
         "{err}"
     );
     assert!(!tmp.join("never.json").exists());
+}
+
+/// A small domain whose plan's timed game solves in milliseconds: a drill (uncontrollable
+/// drilling, 5-10) and a radio that must start sending 1-3 after the drilling ends
+/// (uncontrollable sending, 2-4). `AFTER` is the reaction window; `[0, 0]` is not DC. The
+/// first plan found, DC or not when `any`, else the first DC one.
+fn tiny(after: &str, goals: usize, any: bool) -> (domain_lang::model::Domain, Plan) {
+    let d = format!(
+        "DOMAIN TINY {{
+	TEMPORAL_MODULE temporal_module = [0, 100], 100;
+	COMP_TYPE SingletonStateVariable DrillType (Idle(), Drilling()) {{
+		VALUE Idle() [1, +INF] MEETS {{ Drilling(); }}
+		VALUE <u> Drilling() [5, 10] MEETS {{ Idle(); }}
+	}}
+	COMP_TYPE SingletonStateVariable RadioType (Quiet(), Sending()) {{
+		VALUE Quiet() [1, +INF] MEETS {{ Sending(); }}
+		VALUE <u> Sending() [2, 4] MEETS {{ Quiet(); }}
+	}}
+	COMPONENT Drill {{FLEXIBLE drill(primitive)}} : DrillType;
+	COMPONENT Radio {{FLEXIBLE radio(primitive)}} : RadioType;
+	SYNCHRONIZE Radio.radio {{
+		VALUE Sending() {{
+			cd0 Drill.drill.Drilling();
+			AFTER {after} cd0;
+		}}
+	}}
+}}"
+    );
+    let goal_lines: String = (0..goals)
+        .map(|i| format!("g{i} <goal> Radio.radio.Sending() AT [0, +INF] [1, +INF] [1, +INF];\n"))
+        .collect();
+    let order: String = (1..goals)
+        .map(|i| format!("g{} BEFORE [0, +INF] g{i};\n", i - 1))
+        .collect();
+    let p = format!(
+        "PROBLEM TINY1 (DOMAIN TINY) {{
+	d0 <fact> Drill.drill.Idle() AT [0, 0] [1, +INF] [1, +INF];
+	r0 <fact> Radio.radio.Quiet() AT [0, 0] [1, +INF] [1, +INF];
+	{goal_lines}{order}}}"
+    );
+    let a = domain_lang::lower::analyze(&d, Some(&p));
+    let (Some(dom), Some(prob)) = (a.domain, a.problem) else {
+        panic!("tiny domain does not analyse: {:?}", a.diagnostics);
+    };
+    let opts = planner::search::Options {
+        allow_non_dc: any,
+        ..Default::default()
+    };
+    match planner::search::plan(&dom, &prob, &opts).unwrap() {
+        planner::search::Outcome::Found { plan, .. } => (dom, *plan),
+        o => panic!("no tiny plan: {o:?}"),
+    }
+}
+
+fn strategy(after: &str, goals: usize) -> Controller {
+    let (d, plan) = tiny(after, goals, false);
+    Controller::from_strategy(plan, &d, &tga::game::SolveOptions::default()).expect("winning game")
+}
+
+#[test]
+fn strategy_controller_never_breaks_the_plan_and_agrees_with_the_dispatcher() {
+    for (after, goals) in [("[1, 3]", 1), ("[1, 3]", 2), ("[0, 5]", 2)] {
+        let (_, plan) = tiny(after, goals, false);
+        let s = strategy(after, goals);
+        assert_eq!(s.kind(), ControllerKind::TgaStrategy);
+        let d = Controller::from_plan(plan).expect("DC");
+        assert_eq!(s.ticks_per_unit(), d.ticks_per_unit());
+        for nature in NATURES {
+            for c in [&s, &d] {
+                let r = simulate(c, nature, 1000, 11);
+                assert_eq!(
+                    r.violations,
+                    0,
+                    "{after} x{goals} {nature:?} {:?}: {}",
+                    c.kind(),
+                    r.to_text()
+                );
+                assert!(r.min >= 7.0, "{}", r.to_text());
+            }
+        }
+    }
+}
+
+#[test]
+fn strategy_controller_round_trips_through_controller_json() {
+    let s = strategy("[1, 3]", 2);
+    let text = s.to_json();
+    assert!(text.contains("\"tga_strategy\"") && text.contains("\"strategy\""));
+    let back = Controller::from_json(&text).unwrap();
+    assert_eq!(back.to_json(), text);
+    assert_eq!(back.strategy_size(), s.strategy_size());
+    for nature in NATURES {
+        let (a, b) = (
+            simulate(&s, nature, 100, 3),
+            simulate(&back, nature, 100, 3),
+        );
+        assert_eq!(
+            serde_json::to_string(&a).unwrap(),
+            serde_json::to_string(&b).unwrap()
+        );
+    }
+    // A strategy whose move is not a move of the model, or a kind without its game.
+    let broken = text.replacen("\"take\"", "\"jump\"", 1);
+    assert!(matches!(
+        Controller::from_json(&broken),
+        Err(ControllerError::Game(_))
+    ));
+    let mut file: serde_json::Value = serde_json::from_str(&text).unwrap();
+    file.as_object_mut().unwrap().remove("game");
+    assert!(matches!(
+        Controller::from_json(&file.to_string()),
+        Err(ControllerError::Game(_))
+    ));
+}
+
+#[test]
+fn a_non_dc_plan_has_no_winning_strategy_and_the_naive_dispatcher_breaks_it() {
+    // Sending must start exactly when the drilling ends: no reaction time.
+    let (d, plan) = tiny("[0, 0]", 1, true);
+    match Controller::from_strategy(plan.clone(), &d, &tga::game::SolveOptions::default()) {
+        Err(ControllerError::NotWinning(tga::game::Verdict::Losing)) => {}
+        r => panic!("expected a losing game, got {:?}", r.map(|c| c.kind())),
+    }
+    assert!(matches!(
+        Controller::from_plan(plan.clone()),
+        Err(ControllerError::NotDc(_))
+    ));
+    let naive = Controller::naive(plan).unwrap();
+    let r = simulate(&naive, Nature::Adversarial, 20, 1);
+    assert!(r.violations > 0, "{}", r.to_text());
+    let f = r.first_failure.unwrap();
+    assert!(
+        f.violations
+            .iter()
+            .any(|v| v.contains("violated") || v.contains("deadline")),
+        "{:?}",
+        f.violations
+    );
+}
+
+#[test]
+fn strategy_executive_rejects_what_the_plan_does_not_allow() {
+    let c = strategy("[1, 3]", 1);
+    let k = c.ticks_per_unit();
+    let drilling = c
+        .plan()
+        .tokens()
+        .find(|t| t.value == "Drilling")
+        .unwrap()
+        .clone();
+    let started = |e: &mut Executive| {
+        let mut t = 0;
+        while e.schedule()[drilling.start.index()].is_none() {
+            match e.step(t).unwrap() {
+                Step::Wait { until: Some(u) } => t = u,
+                Step::Act { commands } => assert!(commands.iter().all(|c| c.tick == t)),
+                s => panic!("{s:?}"),
+            }
+        }
+        e.schedule()[drilling.start.index()].unwrap() / k
+    };
+    let at = |s: i64, d: i64| Observation {
+        kind: ObservationKind::Ended,
+        token: drilling.id,
+        time: c.plan().origin + s + d,
+    };
+    let mut e = Executive::new(&c);
+    let s = started(&mut e);
+    let r = e.observe(at(s, 4)).unwrap_err();
+    assert!(
+        r.rule.contains("too early") && r.bound.contains("[5, 10]"),
+        "{r}"
+    );
+    let r = e.observe(at(s, 11)).unwrap_err();
+    assert!(r.rule.contains("too late"), "{r}");
+    e.observe(at(s, 7)).unwrap();
+    assert!(e.observe(at(s, 7)).unwrap_err().rule.contains("twice"));
+    // The strategy reacts: sending starts 1 to 3 units after the drilling ended.
+    let sending = c.plan().tokens().find(|t| t.value == "Sending").unwrap();
+    let mut t = e.now();
+    while e.schedule()[sending.start.index()].is_none() {
+        match e.step(t).unwrap() {
+            Step::Wait { until: Some(u) } => t = u,
+            Step::Act { .. } => {}
+            s => panic!("{s:?}"),
+        }
+    }
+    let go = e.schedule()[sending.start.index()].unwrap();
+    assert!(((s + 8) * k..=(s + 10) * k).contains(&go), "{go}");
+    // Silence past the latest end of sending is overdue.
+    let err = loop {
+        match e.step(t) {
+            Ok(Step::Wait { until: Some(u) }) => t = u,
+            Ok(Step::Wait { until: None }) => t += k,
+            Ok(Step::Act { .. }) => {}
+            Ok(Step::Done) => panic!("done without observing the end of sending"),
+            Err(r) => break r,
+        }
+    };
+    assert!(err.rule.contains("overdue"), "{err}");
+}
+
+mod executive_properties {
+    use super::*;
+    use proptest::prelude::*;
+    use std::sync::OnceLock;
+
+    fn controllers() -> &'static [Controller] {
+        static C: OnceLock<Vec<Controller>> = OnceLock::new();
+        C.get_or_init(|| {
+            vec![
+                controller(RoverParams {
+                    pictures: 1,
+                    windows: 1,
+                    flex: 10,
+                }),
+                strategy("[1, 3]", 2),
+            ]
+        })
+    }
+
+    /// The real time (plan units, times k) of a point that happened.
+    fn real(c: &Controller, e: &Executive, p: usize) -> Option<i64> {
+        e.schedule()[p].map(|t| t - c.observation_delay(planner::temporal::TimePointId(p as u32)))
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(256))]
+
+        /// Arbitrary observations and probes: never a panic; an observation of nature's end
+        /// outside its duration is rejected as too early / too late; one the plan allows is
+        /// accepted.
+        #[test]
+        fn random_observation_sequences(
+            which in 0usize..2,
+            ops in proptest::collection::vec((0u8..3, 0u32..40, -5i64..120), 1..60),
+        ) {
+            let c = &controllers()[which];
+            let k = c.ticks_per_unit();
+            let mut e = Executive::new(c);
+            let mut now = 0i64;
+            let kinds = [ObservationKind::Started, ObservationKind::Ended,
+                ObservationKind::WindowOpened, ObservationKind::WindowClosed];
+            for (op, a, b) in ops {
+                if op == 0 {
+                    now = now.max(b * k);
+                    let _ = e.step(now);
+                    continue;
+                }
+                let obs = Observation { kind: kinds[(a % 4) as usize], token: planner::plan::TokenId(a / 2), time: b };
+                let before = e.schedule().to_vec();
+                let r = e.observe(obs);
+                let Some(tok) = c.plan().token(obs.token) else {
+                    prop_assert!(r.unwrap_err().rule.contains("no such token"));
+                    continue;
+                };
+                let end = matches!(obs.kind, ObservationKind::Ended | ObservationKind::WindowClosed);
+                let p = if end { tok.end } else { tok.start };
+                // A link with equal bounds is the dispatcher's to predict (not nature's).
+                let link = c
+                    .plan()
+                    .network
+                    .contingents
+                    .iter()
+                    .find(|l| l.contingent == p)
+                    .filter(|_| c.contingent_ticks(planner::temporal::TimePointId(p.0)).is_some());
+                match (&r, link) {
+                    (Err(rej), _) => prop_assert!(!rej.rule.is_empty()),
+                    (Ok(()), Some(l)) => {
+                        // Accepted: within the plan's duration of its activation.
+                        let ta = real(c, &e, l.activation.index()).expect("activation happened");
+                        let d = b * k - ta;
+                        prop_assert!(l.bounds.lo.finite().map_or(true, |lo| d >= lo * k), "{d}");
+                        prop_assert!(l.bounds.hi.finite().map_or(true, |hi| d <= hi * k), "{d}");
+                        prop_assert!(before[p.index()].is_none());
+                    }
+                    (Ok(()), None) => {
+                        // Only a fixed window may be observed, and it records nothing.
+                        prop_assert_eq!(tok.role, TokenRole::Observation);
+                        prop_assert_eq!(e.schedule(), &before[..]);
+                    }
+                }
+                let window = matches!(obs.kind, ObservationKind::WindowOpened | ObservationKind::WindowClosed);
+                let kind_ok = !window || tok.role == TokenRole::Observation;
+                if let (Err(rej), Some(l), true) = (&r, link, kind_ok) {
+                    if before[p.index()].is_none() && b * k >= e.now() {
+                        if let Some(ta) = real(c, &e, l.activation.index()) {
+                            let d = b * k - ta;
+                            if l.bounds.lo.finite().is_some_and(|lo| d < lo * k) {
+                                prop_assert!(rej.rule.contains("too early"), "{rej}");
+                            }
+                            if l.bounds.hi.finite().is_some_and(|hi| d > hi * k) {
+                                prop_assert!(rej.rule.contains("too late"), "{rej}");
+                            }
+                        }
+                    }
+                }
+            }
+        }
+
+        /// Nature within bounds at arbitrary instants, the executive probed at arbitrary extra
+        /// instants: every command it gives respects every constraint of the plan.
+        #[test]
+        fn commands_respect_every_constraint(
+            which in 0usize..2,
+            picks in proptest::collection::vec(0u32..1000, 64),
+            probes in proptest::collection::vec(0i64..7, 64),
+        ) {
+            let c = &controllers()[which];
+            let n = c.len();
+            let mut e = Executive::new(c);
+            let mut fire: Vec<Option<i64>> = vec![None; n];
+            let (mut now, mut i) = (0i64, 0usize);
+            let done = loop {
+                prop_assert!(i < 10_000, "no progress");
+                i += 1;
+                for p in 0..n {
+                    if fire[p] == Some(now) {
+                        fire[p] = None;
+                        e.observe_tick(planner::temporal::TimePointId(p as u32), now).unwrap();
+                    }
+                }
+                let step = e.step(now);
+                prop_assert!(step.is_ok(), "{:?}", step);
+                for p in 0..n {
+                    let pt = planner::temporal::TimePointId(p as u32);
+                    if let Some((a, lo, hi)) = c.contingent_ticks(pt) {
+                        if let (Some(ta), None, None) = (e.schedule()[a.index()], e.schedule()[p], fire[p]) {
+                            fire[p] = Some(ta + lo + i64::from(picks[p % 64]) % (hi - lo + 1));
+                        }
+                    }
+                }
+                let until = match step.unwrap() {
+                    Step::Done => break true,
+                    Step::Act { commands } => {
+                        prop_assert!(commands.iter().all(|x| x.tick == now));
+                        continue;
+                    }
+                    Step::Wait { until } => until,
+                };
+                let next = fire.iter().flatten().copied().chain(until).min();
+                let Some(next) = next else { break false };
+                // Probe somewhere before the next event too: nothing may change the answer.
+                let probe = now + probes[i % 64];
+                now = if probe > now && probe < next { probe } else { next };
+            };
+            prop_assert!(done);
+            let real: Vec<Option<i64>> = (0..n).map(|p| real(c, &e, p)).collect();
+            prop_assert_eq!(c.violations_of(&real), Vec::<String>::new());
+        }
+    }
 }

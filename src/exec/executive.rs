@@ -6,6 +6,7 @@ use planner::plan::{Endpoint, TokenId, TokenRole};
 use planner::temporal::{Decision, DispatchError, Dispatcher, TimePointId};
 use serde::{Deserialize, Serialize};
 
+use super::strategy::{GameFault, GameRun};
 use super::{units, Controller};
 
 /// What was observed about a token.
@@ -91,21 +92,27 @@ pub enum Step {
     Done,
 }
 
+/// The engine deciding the controllable points.
+enum Engine<'a> {
+    Dispatch(Dispatcher<'a>),
+    Game(Box<GameRun>),
+}
+
 /// The executive over a [`Controller`].
 pub struct Executive<'a> {
     c: &'a Controller,
-    dispatcher: Dispatcher<'a>,
+    engine: Engine<'a>,
     now: i64,
 }
 
 impl<'a> Executive<'a> {
     /// Nothing executed yet, at tick 0.
     pub fn new(c: &'a Controller) -> Self {
-        Executive {
-            c,
-            dispatcher: Dispatcher::new(&c.form),
-            now: 0,
-        }
+        let engine = match &c.game {
+            Some(g) => Engine::Game(Box::new(GameRun::new(g, c.len()))),
+            None => Engine::Dispatch(Dispatcher::new(&c.form)),
+        };
+        Executive { c, engine, now: 0 }
     }
 
     /// The tick at which an event at plan time `time` (units) is observed at point `p`.
@@ -113,12 +120,15 @@ impl<'a> Executive<'a> {
         let k = self.c.ticks_per_unit();
         time.checked_sub(self.c.plan().origin)?
             .checked_mul(k)?
-            .checked_add(self.c.form.observation_delay(p))
+            .checked_add(self.c.observation_delay(p))
     }
 
     /// Observation tick of every point so far (controllable points: execution tick).
     pub fn schedule(&self) -> &[Option<i64>] {
-        self.dispatcher.schedule()
+        match &self.engine {
+            Engine::Dispatch(d) => d.schedule(),
+            Engine::Game(g) => g.schedule(),
+        }
     }
 
     /// The last tick the executive was asked about.
@@ -127,17 +137,11 @@ impl<'a> Executive<'a> {
     }
 
     fn reject(&self, token: Option<TokenId>, rule: String, bound: String, tick: i64) -> Rejection {
-        Rejection {
-            token,
-            rule,
-            bound,
-            time: units(self.real(tick), self.c.ticks_per_unit()),
-        }
+        rejection(self.c, token, rule, bound, tick)
     }
 
-    /// Observation tick to absolute real plan ticks' units representation helper.
     fn real(&self, tick: i64) -> i64 {
-        tick.saturating_add(self.c.plan().origin.saturating_mul(self.c.ticks_per_unit()))
+        real(self.c, tick)
     }
 
     /// Records an observation in plan units.
@@ -171,7 +175,7 @@ impl<'a> Executive<'a> {
             bound: "-".into(),
             time: obs.time.to_string(),
         })?;
-        if window && self.c.form.contingent(p).is_none() {
+        if window && self.c.contingent_ticks(p).is_none() {
             // A window fixed by the plan (not a contingent link): the dispatcher keeps its
             // time itself; the observation must agree with the plan's window.
             let w = if end == Endpoint::Start {
@@ -210,7 +214,7 @@ impl<'a> Executive<'a> {
         if p.index() >= self.c.len() {
             return Err(self.reject(None, format!("no time point t{}", p.0), "-".into(), tick));
         }
-        let Some((a, lo, hi)) = self.c.form.contingent(p) else {
+        let Some((a, lo, hi)) = self.c.contingent_ticks(p) else {
             return Err(self.reject(
                 None,
                 format!("{name} is controllable: the executive decides it, nature cannot"),
@@ -264,9 +268,17 @@ impl<'a> Executive<'a> {
                 tick,
             ));
         }
-        self.dispatcher
-            .observe(p, tick)
-            .map_err(|e| self.reject(None, e.to_string(), "-".into(), tick))
+        self.now = tick;
+        let r = match &mut self.engine {
+            Engine::Dispatch(d) => d.observe(p, tick).map_err(|e| e.to_string()),
+            Engine::Game(g) => {
+                let g_c = self.c.game.as_deref().expect("game engine has its game");
+                g.observe(g_c, p, tick).map_err(|f| match f {
+                    GameFault::Broken(m) | GameFault::Lost(m) => format!("{name}: {m}"),
+                })
+            }
+        };
+        r.map_err(|m| self.reject(None, m, "-".into(), tick))
     }
 
     /// What to do at tick `now` (after delivering every observation of ticks ≤ `now`).
@@ -283,9 +295,9 @@ impl<'a> Executive<'a> {
             ));
         }
         self.now = now;
-        for p in 0..self.c.form.len() {
+        for p in 0..self.c.len() {
             let p = TimePointId(p as u32);
-            let Some((a, _, hi)) = self.c.form.contingent(p) else {
+            let Some((a, _, hi)) = self.c.contingent_ticks(p) else {
                 continue;
             };
             if let (None, Some(ta)) = (self.schedule()[p.index()], self.schedule()[a.index()]) {
@@ -302,32 +314,39 @@ impl<'a> Executive<'a> {
                 }
             }
         }
+        if let Engine::Game(g) = &mut self.engine {
+            let game = self.c.game.as_deref().expect("game engine has its game");
+            let mut points = Vec::new();
+            let next = g.decide(game, now, &mut points).map_err(|f| {
+                let (GameFault::Broken(m) | GameFault::Lost(m)) = f;
+                m
+            });
+            let next = next.map_err(|m| self.reject(None, m, "-".into(), now))?;
+            let commands: Vec<Command> = points
+                .into_iter()
+                .filter_map(|x| command(self.c, x, now))
+                .collect();
+            return Ok(match (next, commands.is_empty()) {
+                (_, false) => Step::Act { commands },
+                (None, true) => Step::Done,
+                (Some(until), true) => Step::Wait { until },
+            });
+        }
+        let c = self.c;
+        let Engine::Dispatch(dispatcher) = &mut self.engine else {
+            unreachable!("the game engine returned above")
+        };
         let mut commands = Vec::new();
         loop {
-            match self.dispatcher.decide(now) {
+            match dispatcher.decide(now) {
                 Ok(Decision::Execute(points)) => {
-                    for x in points {
-                        if x.index() >= self.c.len() {
-                            continue; // an activation copy, rigidly tied to its original
-                        }
-                        let o = &self.c.owners[x.index()];
-                        // Nature's fixed windows and the bare origin are not commands.
-                        let mine = |t: &TokenId| {
-                            self.c
-                                .plan()
-                                .token(*t)
-                                .is_some_and(|t| t.role != TokenRole::Observation)
-                        };
-                        if !o.ends.iter().chain(&o.starts).any(mine) {
-                            continue;
-                        }
-                        commands.push(Command {
-                            point: x.0,
-                            end: o.ends.clone(),
-                            start: o.starts.clone(),
-                            tick: now,
-                        });
-                    }
+                    // Activation copies (rigidly tied to their original) are not commands.
+                    commands.extend(
+                        points
+                            .into_iter()
+                            .filter(|x| x.index() < self.c.len())
+                            .filter_map(|x| command(c, x, now)),
+                    );
                 }
                 Ok(Decision::WaitUntil(t)) => {
                     return Ok(if commands.is_empty() {
@@ -348,20 +367,49 @@ impl<'a> Executive<'a> {
                     deadline,
                     now,
                 }) => {
-                    let p = self
-                        .c
-                        .stnu
-                        .time_point(&name)
-                        .unwrap_or(TimePointId(u32::MAX));
-                    return Err(self.reject(
-                        None,
-                        format!("deadline of {} missed", self.c.point_name(p)),
-                        units(self.real(deadline), k),
-                        now,
-                    ));
+                    let p = c.stnu.time_point(&name).unwrap_or(TimePointId(u32::MAX));
+                    let rule = format!("deadline of {} missed", c.point_name(p));
+                    return Err(rejection(c, None, rule, units(real(c, deadline), k), now));
                 }
-                Err(e) => return Err(self.reject(None, e.to_string(), "-".into(), now)),
+                Err(e) => return Err(rejection(c, None, e.to_string(), "-".into(), now)),
             }
         }
     }
+}
+
+/// The command executing plan point `x` at `tick`: the tokens it ends and starts. Nature's
+/// fixed windows and the bare origin are not commands.
+fn command(c: &Controller, x: TimePointId, tick: i64) -> Option<Command> {
+    let o = c.owners.get(x.index())?;
+    let mine = |t: &TokenId| {
+        c.plan()
+            .token(*t)
+            .is_some_and(|t| t.role != TokenRole::Observation)
+    };
+    o.ends.iter().chain(&o.starts).any(mine).then(|| Command {
+        point: x.0,
+        end: o.ends.clone(),
+        start: o.starts.clone(),
+        tick,
+    })
+}
+
+fn rejection(
+    c: &Controller,
+    token: Option<TokenId>,
+    rule: String,
+    bound: String,
+    tick: i64,
+) -> Rejection {
+    Rejection {
+        token,
+        rule,
+        bound,
+        time: units(real(c, tick), c.ticks_per_unit()),
+    }
+}
+
+/// An executive tick as absolute plan ticks (the origin added).
+fn real(c: &Controller, tick: i64) -> i64 {
+    tick.saturating_add(c.plan().origin.saturating_mul(c.ticks_per_unit()))
 }

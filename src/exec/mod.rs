@@ -2,12 +2,18 @@
 //! plays it against nature (DESIGN §6).
 //!
 //! Model. A [`Controller`] is a flexible plan plus *how* its controllable time points are
-//! decided. Today there is one kind, [`ControllerKind::StnuDispatcher`]: the real-time
-//! dispatcher of [`planner::temporal`] over the dispatchable form of the plan's STNU
-//! (Morris's algorithm, standard semantics: a reaction to an observation comes strictly after
-//! it). The TGA strategy controller plugs in as a second variant of [`ControllerKind`]: it
-//! serialises the strategy, and [`Executive`] gains one more inner engine answering the same
-//! two questions (record this observation; what to do at this instant).
+//! decided, one of two kinds, both answering the [`Executive`]'s two questions (record this
+//! observation; what to do at this instant):
+//! - [`ControllerKind::TgaStrategy`], the paper's controller: a winning strategy of the
+//!   plan's timed game ([`crate::encode::GameNet::from_plan`], standard semantics, solved by
+//!   [`tga::game::solve`]). The executive keeps the concrete game state (locations, integers,
+//!   one integer per clock, in ticks) up to date with every command and observation and asks
+//!   the strategy "take this move now" or "wait"; a move of a Plan automaton is a command
+//!   (start / end these tokens now). The game's Observer doubles as a monitor: any of its
+//!   edges enabled means a plan constraint is broken.
+//! - [`ControllerKind::StnuDispatcher`]: the real-time dispatcher of [`planner::temporal`]
+//!   over the dispatchable form of the plan's STNU (Morris's algorithm, standard semantics: a
+//!   reaction to an observation comes strictly after it).
 //!
 //! # Time
 //! The executive counts integer *ticks*: [`Controller::ticks_per_unit`] ticks per plan unit
@@ -23,7 +29,15 @@
 //!   "kind": { "type": "stnu_dispatcher", "form": "dynamic" },
 //!   "plan": { ... the plan JSON of `keen plan --out` ... } }
 //! ```
-//! `form` is `dynamic` (the dispatchable form after a successful DC check: what
+//! A strategy controller has `"kind": { "type": "tga_strategy" }` and a `game` member
+//! ([`GameFile`]): `scale` (ticks per plan unit), `model` (the `.xta` text of the game),
+//! `query`, `lanes` (for each Plan automaton its process name, the plan time points its
+//! edges execute and its location names) and `strategy` (tga's JSON form of the winning
+//! strategy: per discrete state, `locations`, `variables` and `rules` of `rank`, `zone`,
+//! `action` `goal` / `wait` / `take` with the `transition`). Loading parses the model and
+//! resolves every rule's zone and move against it; no solving.
+//!
+//! For a dispatcher, `form` is `dynamic` (the dispatchable form after a successful DC check: what
 //! `keen synthesize` writes) or `naive` (the plan's own constraints without DC reasoning, to
 //! show how a non-DC plan fails). Which token ends are controllable is the plan's
 //! `controllability` (and its network's contingent links). Loading recomputes the
@@ -42,6 +56,9 @@
 mod executive;
 mod protocol;
 mod simulate;
+mod strategy;
+
+pub use strategy::{GameFile, LaneFile};
 
 pub use protocol::{execute, execute_command, simulate_command};
 
@@ -74,6 +91,8 @@ pub enum ControllerKind {
         /// Which form it dispatches.
         form: DispatchForm,
     },
+    /// A winning strategy of the plan's timed game (the file's `game`).
+    TgaStrategy,
 }
 
 /// The file format of a controller.
@@ -86,6 +105,9 @@ pub struct ControllerFile {
     pub kind: ControllerKind,
     /// The plan it executes.
     pub plan: Plan,
+    /// The timed game and its winning strategy, for [`ControllerKind::TgaStrategy`].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub game: Option<GameFile>,
 }
 
 /// Why a controller cannot be built or loaded.
@@ -109,6 +131,13 @@ pub enum ControllerError {
     /// The temporal library failed (size limits, inconsistent input).
     #[error("temporal network: {0}")]
     Temporal(String),
+    /// The timed game could not be built, solved or loaded.
+    #[error("timed game: {0}")]
+    Game(String),
+    /// The plan's timed game has no winning strategy (`Losing`: not controllable) or the
+    /// solver stopped at its limits (`Unknown`).
+    #[error("the plan's timed game is {0:?} for the controller")]
+    NotWinning(tga::game::Verdict),
 }
 
 /// Who owns a time point: the tokens it starts and ends.
@@ -125,6 +154,7 @@ pub struct Controller {
     stnu: Stnu,
     form: Dispatchable,
     owners: Vec<PointOwners>,
+    game: Option<Box<strategy::Game>>,
 }
 
 impl Controller {
@@ -136,6 +166,57 @@ impl Controller {
                 form: DispatchForm::Dynamic,
             },
             plan,
+            game: None,
+        })
+    }
+
+    /// The paper's controller: solves the plan's timed game ([`crate::encode`], standard
+    /// semantics) and keeps its winning strategy. `NotWinning` when the game is lost or the
+    /// solver reaches `opts`' limits.
+    pub fn from_strategy(
+        plan: Plan,
+        domain: &domain_lang::model::Domain,
+        opts: &tga::game::SolveOptions,
+    ) -> Result<Self, ControllerError> {
+        let g = crate::encode::GameNet::from_plan(&plan, domain, temporal::Semantics::Standard)
+            .map_err(|e| match e {
+                crate::encode::EncodeError::UnboundedContingent(_) => ControllerError::Unbounded,
+                e => ControllerError::Game(e.to_string()),
+            })?;
+        let model = g
+            .to_model()
+            .map_err(|e| ControllerError::Game(e.to_string()))?;
+        let sys = tga::xta::parse(&model.xta, "model.xta")
+            .map_err(|e| ControllerError::Game(e.to_string()))?;
+        let net =
+            tga::model::Network::compile(&sys).map_err(|e| ControllerError::Game(e.to_string()))?;
+        let q = tga::query::parse_query(&model.query, "model.q")
+            .map_err(|e| ControllerError::Game(e.to_string()))?;
+        let game =
+            tga::game::solve(&net, &q, opts).map_err(|e| ControllerError::Game(e.to_string()))?;
+        let Some(strategy) = game.strategy() else {
+            return Err(ControllerError::NotWinning(game.verdict()));
+        };
+        let lanes = g
+            .lanes
+            .iter()
+            .map(|l| LaneFile {
+                process: format!("L_{}", l.name),
+                points: l.points.iter().map(|&p| p as u32).collect(),
+                locations: l.locations.clone(),
+            })
+            .collect();
+        Self::build(ControllerFile {
+            format: FORMAT.into(),
+            kind: ControllerKind::TgaStrategy,
+            plan,
+            game: Some(GameFile {
+                scale: g.scale,
+                model: model.xta,
+                query: model.query,
+                lanes,
+                strategy: strategy.to_json(),
+            }),
         })
     }
 
@@ -147,6 +228,7 @@ impl Controller {
                 form: DispatchForm::Naive,
             },
             plan,
+            game: None,
         })
     }
 
@@ -181,8 +263,27 @@ impl Controller {
                 .map_err(|c| ControllerError::NotDc(Box::new(c)))?,
             ControllerKind::StnuDispatcher {
                 form: DispatchForm::Naive,
-            } => Dispatchable::without_check(&stnu, temporal::Semantics::Standard)
-                .map_err(|e| ControllerError::Temporal(e.to_string()))?,
+            }
+            | ControllerKind::TgaStrategy => {
+                Dispatchable::without_check(&stnu, temporal::Semantics::Standard)
+                    .map_err(|e| ControllerError::Temporal(e.to_string()))?
+            }
+        };
+        let game = match (file.kind, &file.game) {
+            (ControllerKind::TgaStrategy, Some(g)) => {
+                Some(Box::new(strategy::Game::load(&file.plan, g)?))
+            }
+            (ControllerKind::TgaStrategy, None) => {
+                return Err(ControllerError::Game(
+                    "a tga_strategy controller needs its `game`".into(),
+                ))
+            }
+            (_, Some(_)) => {
+                return Err(ControllerError::Game(
+                    "only a tga_strategy controller has a `game`".into(),
+                ))
+            }
+            (_, None) => None,
         };
         let mut owners = vec![PointOwners::default(); file.plan.network.time_points.len()];
         for t in file.plan.tokens() {
@@ -202,6 +303,7 @@ impl Controller {
             stnu,
             form,
             owners,
+            game,
         })
     }
 
@@ -217,7 +319,35 @@ impl Controller {
 
     /// Ticks per plan unit.
     pub fn ticks_per_unit(&self) -> i64 {
-        self.form.ticks_per_unit()
+        self.game
+            .as_ref()
+            .map_or_else(|| self.form.ticks_per_unit(), |g| g.scale())
+    }
+
+    /// Ticks between a contingent point's occurrence and its observation (0 if controllable).
+    pub fn observation_delay(&self, p: TimePointId) -> i64 {
+        match &self.game {
+            Some(g) => g.delay(p),
+            None => self.form.observation_delay(p),
+        }
+    }
+
+    /// `(activation, min, max)` in ticks (observation to observation) if `p` is nature's.
+    pub fn contingent_ticks(&self, p: TimePointId) -> Option<(TimePointId, i64, i64)> {
+        match &self.game {
+            Some(g) => g.contingent(p),
+            None => self.form.contingent(p),
+        }
+    }
+
+    /// For a strategy controller: the discrete states and rules of its strategy.
+    pub fn strategy_size(&self) -> Option<(usize, usize)> {
+        self.game.as_ref().map(|g| g.size())
+    }
+
+    /// For a strategy controller: the timed game's network.
+    pub fn game_network(&self) -> Option<&tga::model::Network> {
+        self.game.as_ref().map(|g| g.network())
     }
 
     /// The plan's STNU.
@@ -225,7 +355,8 @@ impl Controller {
         &self.stnu
     }
 
-    /// The dispatchable form.
+    /// The dispatchable form (of a strategy controller: the plan's own constraints, which
+    /// its executive does not use).
     pub fn dispatchable(&self) -> &Dispatchable {
         &self.form
     }
@@ -338,12 +469,25 @@ fn units_i128(ticks: i128, k: i128) -> String {
 }
 
 /// `keen synthesize`: validate the plan against its domain and problem, check DC natively,
-/// and build the controller. Exit 1 with the conflict when the plan is not DC.
+/// and build the STNU dispatcher. Exit 1 with the conflict when the plan is not DC.
 pub fn synthesize_command(
     domain: &std::path::Path,
     problem: &std::path::Path,
     plan: &std::path::Path,
     out: &std::path::Path,
+) -> crate::plan_cmd::CommandOutput {
+    synthesize_kind_command(domain, problem, plan, out, None)
+}
+
+/// `keen synthesize [--kind strategy]`: like [`synthesize_command`]; with `strategy` options,
+/// solves the plan's timed game within them and writes the strategy controller instead
+/// (exit 1 when the game is lost, 3 when the solver stops at its limits).
+pub fn synthesize_kind_command(
+    domain: &std::path::Path,
+    problem: &std::path::Path,
+    plan: &std::path::Path,
+    out: &std::path::Path,
+    strategy: Option<&tga::game::SolveOptions>,
 ) -> crate::plan_cmd::CommandOutput {
     use crate::exit;
     use crate::plan_cmd::CommandOutput;
@@ -376,7 +520,11 @@ pub fn synthesize_command(
             format!("error: the plan is not valid for this domain and problem:\n{report}"),
         );
     }
-    match Controller::from_plan(plan_v) {
+    let built = match strategy {
+        Some(opts) => Controller::from_strategy(plan_v, &d, opts),
+        None => Controller::from_plan(plan_v),
+    };
+    match built {
         Ok(c) => {
             if let Err(e) = std::fs::write(out, c.to_json()) {
                 return fail(
@@ -384,19 +532,34 @@ pub fn synthesize_command(
                     format!("error: cannot write {}: {e}\n", out.display()),
                 );
             }
-            CommandOutput {
-                code: exit::OK,
-                stdout: format!(
-                    "controller: STNU dispatcher over the dispatchable form ({} time points, {} constraints, {} waits, {} ticks per unit) written to {}\n",
+            let what = match c.strategy_size() {
+                Some((states, rules)) => format!(
+                    "winning strategy of the plan's timed game ({} time points, {states} discrete states, {rules} rules, {} ticks per unit)",
+                    c.len(),
+                    c.ticks_per_unit()
+                ),
+                None => format!(
+                    "STNU dispatcher over the dispatchable form ({} time points, {} constraints, {} waits, {} ticks per unit)",
                     c.len(),
                     c.form.edges().len(),
                     c.form.waits().len(),
-                    c.ticks_per_unit(),
-                    out.display()
+                    c.ticks_per_unit()
                 ),
+            };
+            CommandOutput {
+                code: exit::OK,
+                stdout: format!("controller: {what} written to {}\n", out.display()),
                 stderr: String::new(),
             }
         }
+        Err(ControllerError::NotWinning(v)) => fail(
+            if v == tga::game::Verdict::Unknown {
+                exit::LIMIT
+            } else {
+                exit::NEGATIVE
+            },
+            format!("{}\n", ControllerError::NotWinning(v)),
+        ),
         Err(ControllerError::NotDc(conflict)) => {
             let mut s = format!(
                 "not dynamically controllable: conflict cycle of value {}\n",

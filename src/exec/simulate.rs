@@ -111,8 +111,7 @@ pub fn simulate(c: &Controller, nature: Nature, runs: usize, seed: u64) -> Simul
 
 /// One run.
 pub fn run_once(c: &Controller, nature: Nature, run: usize, rng: &mut impl Rng) -> RunOutcome {
-    let form = c.dispatchable();
-    let n = form.len();
+    let n = c.len();
     let choices: Vec<Choice> = (0..n)
         .map(|_| match (nature, run) {
             (Nature::Random, _) => Choice::Uniform,
@@ -153,7 +152,7 @@ pub fn run_once(c: &Controller, nature: Nature, run: usize, rng: &mut impl Rng) 
         };
         let acted = matches!(step, Step::Act { .. });
         for p in 0..n {
-            let Some((a, lo, hi)) = form.contingent(TimePointId(p as u32)) else {
+            let Some((a, lo, hi)) = c.contingent_ticks(TimePointId(p as u32)) else {
                 continue;
             };
             let Some(ta) = exec.schedule()[a.index()] else {
@@ -192,7 +191,7 @@ pub fn run_once(c: &Controller, nature: Nature, run: usize, rng: &mut impl Rng) 
         };
     }
     let schedule: Vec<Option<i64>> = (0..c.len())
-        .map(|p| exec.schedule()[p].map(|t| t - form.observation_delay(TimePointId(p as u32))))
+        .map(|p| exec.schedule()[p].map(|t| t - c.observation_delay(TimePointId(p as u32))))
         .collect();
     if violations.is_empty() {
         violations = c.violations_of(&schedule);
