@@ -88,6 +88,8 @@ pub fn parse(text: &str) -> Parse {
         pos: 0,
         diags: diagnostics,
         eof: Span::empty(end),
+        values: Vec::new(),
+        elements: Vec::new(),
     };
     let file = p.file(Span::new(0, end));
     let mut diagnostics = p.diags;
@@ -162,6 +164,16 @@ struct Parser<'t> {
     pos: usize,
     diags: Vec<Diagnostic>,
     eof: Span,
+    /// Reused buffers for the lists a file has many of (their constructs never nest in
+    /// themselves): each list is then allocated once at its exact size, instead of
+    /// regrown (reallocated and copied) element by element.
+    values: Vec<ValueDecl>,
+    elements: Vec<MeetsElement>,
+}
+
+/// The items of a reused buffer as a list of their own, leaving the buffer empty.
+fn take_list<T>(buf: &mut Vec<T>) -> Vec<T> {
+    buf.drain(..).collect()
 }
 
 impl<'t> Parser<'t> {
@@ -699,7 +711,7 @@ impl<'t> Parser<'t> {
         }
         self.bump();
         let open = self.expect(TokenKind::LBrace, "`{`")?;
-        let mut values = Vec::new();
+        self.values.clear();
         loop {
             if self.nth(0).is_none() || self.at_any_kw(&ITEM_KEYWORDS) {
                 self.close_brace(open, "the component type");
@@ -717,7 +729,7 @@ impl<'t> Parser<'t> {
                 None
             };
             match v {
-                Some(v) => values.push(v),
+                Some(v) => self.values.push(v),
                 None => {
                     self.recover_from(before, &[Keyword::Value], false);
                     if self.pos == before {
@@ -730,7 +742,7 @@ impl<'t> Parser<'t> {
             kind,
             signatures,
             body: self.since(open.start),
-            values,
+            values: take_list(&mut self.values),
         })
     }
 
@@ -781,7 +793,7 @@ impl<'t> Parser<'t> {
     fn meets_block(&mut self) -> Option<MeetsBlock> {
         let kw = self.bump().span;
         let open = self.expect(TokenKind::LBrace, "`{`")?;
-        let mut elements = Vec::new();
+        self.elements.clear();
         loop {
             if self.nth(0).is_none() || self.at_any_kw(&ITEM_KEYWORDS) || self.at_kw(Keyword::Value)
             {
@@ -803,7 +815,7 @@ impl<'t> Parser<'t> {
             };
             match e {
                 Some(e) => {
-                    elements.push(e);
+                    self.elements.push(e);
                     self.end_semi("the element");
                 }
                 None => {
@@ -817,7 +829,7 @@ impl<'t> Parser<'t> {
         Some(MeetsBlock {
             span: self.since(kw.start),
             kw,
-            elements,
+            elements: take_list(&mut self.elements),
         })
     }
 

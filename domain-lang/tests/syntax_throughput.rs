@@ -19,11 +19,29 @@ fn rounds() -> usize {
         .unwrap_or(30)
 }
 
-fn report(what: &str, len: usize, rounds: usize, t: Instant) {
-    let secs = t.elapsed().as_secs_f64();
+/// Nanoseconds this thread has run on a CPU (Linux), which a loaded machine inflates far
+/// less than wall time.
+fn cpu_ns() -> Option<u64> {
+    let s = std::fs::read_to_string("/proc/thread-self/schedstat").ok()?;
+    s.split_whitespace().next()?.parse().ok()
+}
+
+/// A clock started by [`start`], read by [`report`].
+struct Clock(Instant, Option<u64>);
+
+fn start() -> Clock {
+    Clock(Instant::now(), cpu_ns())
+}
+
+fn report(what: &str, len: usize, rounds: usize, c: Clock) {
+    let secs = c.0.elapsed().as_secs_f64();
     let mib = (len * rounds) as f64 / (1 << 20) as f64;
+    let cpu = match (c.1, cpu_ns()) {
+        (Some(a), Some(b)) => format!(", {:.1} MiB/s (CPU time)", mib / ((b - a) as f64 / 1e9)),
+        _ => String::new(),
+    };
     println!(
-        "{rounds} x {what} of {len} bytes: {:.1} MiB/s (wall clock)",
+        "{rounds} x {what} of {len} bytes: {:.1} MiB/s (wall clock){cpu}",
         mib / secs
     );
 }
@@ -34,7 +52,7 @@ fn parse_one_megabyte_domain() {
     let text = syntax_support::generate::generated_domain(1 << 20);
     assert!(parse(&text).diagnostics.is_empty());
     let rounds = rounds();
-    let t = Instant::now();
+    let t = start();
     for _ in 0..rounds {
         std::hint::black_box(parse(std::hint::black_box(&text)));
     }
@@ -50,7 +68,7 @@ fn parse_and_lower_one_megabyte_domain() {
     let (dom, diags) = lower_domain(p.file.domain.as_ref().expect("a domain"));
     assert!(dom.is_some() && diags.is_empty(), "{diags:?}");
     let rounds = rounds();
-    let t = Instant::now();
+    let t = start();
     for _ in 0..rounds {
         let p = parse(std::hint::black_box(&text));
         std::hint::black_box(lower_domain(p.file.domain.as_ref().expect("a domain")));
@@ -75,7 +93,7 @@ fn parse_and_lower_gecko() {
     );
     // Many rounds even under valgrind: one round of a 28 KB file is too short to time.
     let rounds = rounds() * 30;
-    let t = Instant::now();
+    let t = start();
     for _ in 0..rounds {
         let p = parse(std::hint::black_box(&text));
         std::hint::black_box(lower_domain(p.file.domain.as_ref().expect("a domain")));
