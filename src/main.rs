@@ -72,6 +72,10 @@ enum Command {
         /// Skip the game route (the native DC check alone).
         #[arg(long)]
         no_game: bool,
+        /// auto: the game's winning strategy when the game route wins, else the STNU
+        /// dispatcher; dispatcher: always the STNU dispatcher.
+        #[arg(long, value_parser = ["auto", "dispatcher"], default_value = "auto")]
+        controller: String,
         /// Simulated runs against random nature (as many again against the adversary).
         #[arg(long, default_value_t = 20)]
         runs: usize,
@@ -313,11 +317,12 @@ fn run(cli: Cli) -> ExitCode {
             game_timeout,
             max_states,
             no_game,
+            controller,
             runs,
             sim_seed,
             allow_non_dc,
         } => {
-            use keen::pipeline::Only;
+            use keen::pipeline::{ControllerChoice, Only};
             let req = keen::plan_cmd::PlanRequest {
                 domain,
                 problem,
@@ -334,6 +339,11 @@ fn run(cli: Cli) -> ExitCode {
                 }),
                 optimal,
                 no_game,
+                controller: if controller == "dispatcher" {
+                    ControllerChoice::Dispatcher
+                } else {
+                    ControllerChoice::Auto
+                },
                 game_timeout,
                 max_states,
                 runs,

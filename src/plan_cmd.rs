@@ -15,7 +15,7 @@ use planner::validate::validate;
 use serde_json::json;
 
 use crate::exit;
-use crate::pipeline::{self, Only, Pipeline, PipelineOptions, StageStatus};
+use crate::pipeline::{self, ControllerChoice, Only, Pipeline, PipelineOptions, StageStatus};
 
 /// What a command prints and how it exits.
 #[derive(Clone, Debug, PartialEq, Eq)]
@@ -63,6 +63,8 @@ pub struct PlanRequest {
     pub optimal: bool,
     /// Skip the game route.
     pub no_game: bool,
+    /// Which controller to synthesize.
+    pub controller: ControllerChoice,
     /// Time limit of one game solve in seconds (default 3).
     pub game_timeout: Option<f64>,
     /// Symbolic-state limit of one game solve.
@@ -103,6 +105,7 @@ impl PlanRequest {
             runs: self.runs,
             sim_seed: self.sim_seed,
             only: self.only,
+            controller: self.controller,
             ..d
         })
     }

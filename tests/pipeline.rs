@@ -4,10 +4,10 @@ use std::path::PathBuf;
 use std::time::Duration;
 
 use domain_lang::source::SourceFile;
-use keen::exec::Controller;
+use keen::exec::{Controller, ControllerKind};
 use keen::pipeline::{
-    render_markdown, render_text, Only, Pipeline, PipelineOptions, PipelineReport, PlanStatus,
-    Stage, StageStatus,
+    render_markdown, render_text, ControllerChoice, Only, Pipeline, PipelineOptions,
+    PipelineReport, PlanStatus, Stage, StageStatus,
 };
 use keen::rover::{generate, RoverParams};
 use tga::game::Verdict;
@@ -315,6 +315,30 @@ fn a_decided_game_agrees_and_gives_the_time_optimal_bound() {
     // Idle at least 1, Moving 5 to 10: Done starts in [6, ...], the dispatcher starts early.
     assert!(sim.random.min >= 6.0 && sim.violations == 0, "{sim:?}");
     assert!(stages(&r).contains(&Stage::Optimal));
+    // The game won: the controller is its strategy, and it loads back from controller.json.
+    let c = r.controller.as_ref().unwrap();
+    assert_eq!(
+        (c.kind, c.route.as_str()),
+        (ControllerKind::TgaStrategy, "game")
+    );
+    assert!(c.strategy_states.unwrap() > 0 && c.strategy_rules.unwrap() > 0);
+    let loaded = Controller::from_json(r.artifacts.controller_json.as_ref().unwrap()).unwrap();
+    assert_eq!(loaded.kind(), ControllerKind::TgaStrategy);
+    assert!(render_text(&r).contains("controller: tga_strategy (game route)"));
+    // On request, the dispatcher instead.
+    let r = Pipeline::new(PipelineOptions {
+        controller: ControllerChoice::Dispatcher,
+        ..quick()
+    })
+    .run_sources(
+        &SourceFile::new("tiny.ddl", TINY_DOMAIN.to_string()),
+        &SourceFile::new("tiny.pdl", TINY_PROBLEM.to_string()),
+    );
+    assert_eq!(r.exit_code(), 0);
+    let c = r.controller.as_ref().unwrap();
+    assert_eq!(c.route, "native");
+    assert!(matches!(c.kind, ControllerKind::StnuDispatcher { .. }));
+    assert_eq!(r.simulation.as_ref().unwrap().violations, 0);
 }
 
 #[test]

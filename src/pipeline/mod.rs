@@ -15,14 +15,18 @@
 //! | `dc_native` | RUL⁻ on the plan's STNU, standard semantics, with the conflict when not DC | — |
 //! | `dc_game` | the plan as a timed game ([`crate::encode`]) solved by [`tga::game`] under `game_timeout` / `max_states` | the routes *disagree* (1: a bug) |
 //! | `optimal` | with [`PipelineOptions::optimal`] and a winning game: the least worst-case duration | — |
-//! | `controller` | [`crate::exec::Controller::from_plan`]: the STNU dispatcher | native verdict not DC (1) |
+//! | `controller` | the game's winning strategy ([`crate::exec::Controller::from_strategy`]) when the game won, else the STNU dispatcher ([`crate::exec::Controller::from_plan`]) | native verdict not DC (1) |
 //! | `simulate` | `runs` seeded runs against random nature, plus latest and adversarial nature | a violation (1: a bug) |
 //!
 //! The game route may be *undecided* within its limits (today it is on rover plans): the
 //! report then says "game DC: unknown within limits (N states, T s)" and the native verdict
-//! alone decides; the controller is always the native route's STNU dispatcher (a TGA strategy
-//! controller will be a second [`crate::exec::ControllerKind`]). When both routes decide and
-//! disagree, that is a bug in one of them, reported in [`PipelineReport::errors`] with exit 1.
+//! alone decides and the controller is the native route's STNU dispatcher. When the game wins,
+//! the controller is its winning strategy (the paper's controller; [`ControllerChoice`] can ask
+//! for the dispatcher instead). When both routes decide and disagree, that is a bug in one of
+//! them, reported in [`PipelineReport::errors`] with exit 1.
+//!
+//! With [`PipelineOptions::optimal`] the report gives the game's time-optimal bound; the
+//! controller written is the plain winning strategy (no time-optimal controller kind yet).
 //!
 //! # Exit codes ([`crate::exit`])
 //! 0: the last stage asked for succeeded (by default: plan found and controller synthesized);
@@ -65,7 +69,7 @@ use serde::Serialize;
 use tga::game::{SolveOptions, TimeBound, Verdict};
 
 use crate::encode::{GameNet, ModelSize};
-use crate::exec::{self, Controller, ControllerKind, Nature, SimulationReport};
+use crate::exec::{self, Controller, ControllerError, ControllerKind, Nature, SimulationReport};
 use crate::exit;
 
 /// The format tag of the JSON report.
@@ -112,6 +116,19 @@ pub struct PipelineOptions {
     pub sim_seed: u64,
     /// Stop after this stage.
     pub only: Option<Only>,
+    /// Which controller to synthesize.
+    pub controller: ControllerChoice,
+}
+
+/// Which controller the pipeline synthesizes.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ControllerChoice {
+    /// The game's winning strategy when the game route won, else the STNU dispatcher.
+    #[default]
+    Auto,
+    /// Always the STNU dispatcher of the native route.
+    Dispatcher,
 }
 
 /// A limit as seconds in the JSON report (`null`: none).
@@ -136,6 +153,7 @@ impl Default for PipelineOptions {
             runs: 20,
             sim_seed: 1,
             only: None,
+            controller: ControllerChoice::Auto,
         }
     }
 }
@@ -376,14 +394,19 @@ pub struct ControllerRecord {
     pub route: String,
     /// Time points it schedules.
     pub time_points: usize,
-    /// Constraints of its dispatchable form.
+    /// Constraints of its dispatchable form (for a strategy: of the plan's own network, which
+    /// the executive checks observations against).
     pub constraints: usize,
-    /// Wait constraints of its dispatchable form.
+    /// Wait constraints of its dispatchable form (none for a strategy).
     pub waits: usize,
     /// Executive ticks per plan unit.
     pub ticks_per_unit: i64,
     /// Size of controller.json.
     pub bytes: usize,
+    /// For a strategy: its discrete states.
+    pub strategy_states: Option<usize>,
+    /// For a strategy: its rules (zones with an action).
+    pub strategy_rules: Option<usize>,
 }
 
 /// The simulated executions.
@@ -785,7 +808,7 @@ fn back_end(run: &mut Run<'_>, domain: &Domain, problem: &Problem) -> u8 {
         return exit::OK;
     }
 
-    let Some(controller) = controller_stage(run, plan) else {
+    let Some(controller) = controller_stage(run, domain, plan) else {
         return exit::NEGATIVE;
     };
     simulate_stage(run, &controller)
@@ -1022,11 +1045,7 @@ fn game_stage(run: &mut Run<'_>, domain: &Domain, plan: &Plan, native: bool) -> 
     };
     let solve_secs = secs(solve_started.elapsed());
     run.report.timings.game_solve = Some(solve_secs);
-    let agrees = match verdict {
-        Verdict::Winning => Some(native),
-        Verdict::Losing => Some(!native),
-        Verdict::Unknown => None,
-    };
+    let agrees = agreement(native, verdict);
     let limit = (verdict == Verdict::Unknown).then(|| {
         if states >= run.opts.max_states {
             "states".to_string()
@@ -1090,6 +1109,15 @@ fn game_stage(run: &mut Run<'_>, domain: &Domain, plan: &Plan, native: bool) -> 
     true
 }
 
+/// Whether the game's verdict agrees with the native one; `None` when the game is undecided.
+fn agreement(native: bool, game: Verdict) -> Option<bool> {
+    match game {
+        Verdict::Winning => Some(native),
+        Verdict::Losing => Some(!native),
+        Verdict::Unknown => None,
+    }
+}
+
 /// The text of a caught panic.
 fn panic_message(p: &(dyn std::any::Any + Send)) -> String {
     p.downcast_ref::<&str>()
@@ -1144,24 +1172,58 @@ fn optimal_stage(
     run.end(Stage::Optimal, status, summary);
 }
 
-fn controller_stage(run: &mut Run<'_>, plan: Plan) -> Option<Controller> {
+/// `controller`: the game's winning strategy when the game route won (unless
+/// [`ControllerChoice::Dispatcher`]), else the native route's STNU dispatcher.
+fn controller_stage(run: &mut Run<'_>, domain: &Domain, plan: Plan) -> Option<Controller> {
     run.begin();
-    match Controller::from_plan(plan) {
-        Ok(c) => {
+    let game_won = run
+        .report
+        .game_dc
+        .as_ref()
+        .is_some_and(|g| g.verdict == Verdict::Winning);
+    let mut note = String::new();
+    let built = if game_won && run.opts.controller == ControllerChoice::Auto {
+        let opts = SolveOptions {
+            max_states: run.opts.max_states,
+            timeout: run.opts.game_timeout,
+        };
+        match Controller::from_strategy(plan.clone(), domain, &opts) {
+            Ok(c) => Ok((c, "game")),
+            // Solving again under a wall-clock limit may stop short: not a contradiction.
+            Err(ControllerError::NotWinning(Verdict::Unknown)) => {
+                note = "; the strategy was not rebuilt within the game's limits".into();
+                Controller::from_plan(plan).map(|c| (c, "native"))
+            }
+            Err(e) => Err(e),
+        }
+    } else {
+        Controller::from_plan(plan).map(|c| (c, "native"))
+    };
+    match built {
+        Ok((c, route)) => {
             let json = c.to_json();
+            let strategy = c.strategy_size();
             let record = ControllerRecord {
                 kind: c.kind(),
-                route: "native".into(),
+                route: route.into(),
                 time_points: c.len(),
                 constraints: c.dispatchable().edges().len(),
                 waits: c.dispatchable().waits().len(),
                 ticks_per_unit: c.ticks_per_unit(),
                 bytes: json.len(),
+                strategy_states: strategy.map(|s| s.0),
+                strategy_rules: strategy.map(|s| s.1),
             };
-            let summary = format!(
-                "STNU dispatcher: {} time points, {} constraints, {} waits, {} ticks per unit",
-                record.time_points, record.constraints, record.waits, record.ticks_per_unit
-            );
+            let summary = match strategy {
+                Some((states, rules)) => format!(
+                    "TGA strategy: {} time points, {states} discrete states, {rules} rules, {} ticks per unit",
+                    record.time_points, record.ticks_per_unit
+                ),
+                None => format!(
+                    "STNU dispatcher: {} time points, {} constraints, {} waits, {} ticks per unit{note}",
+                    record.time_points, record.constraints, record.waits, record.ticks_per_unit
+                ),
+            };
             run.report.artifacts.controller_json = Some(json);
             run.report.controller = Some(record);
             run.end(Stage::Controller, StageStatus::Ok, summary);
@@ -1169,7 +1231,7 @@ fn controller_stage(run: &mut Run<'_>, plan: Plan) -> Option<Controller> {
         }
         Err(e) => {
             run.report.errors.push(format!(
-                "BUG: the native check says DC but the controller cannot be built: {e}"
+                "BUG: the DC check says controllable but the controller cannot be built: {e}"
             ));
             run.end(Stage::Controller, StageStatus::Bug, e.to_string());
             None
@@ -1222,4 +1284,44 @@ fn worst_bound(plan: &Plan) -> Option<i64> {
         .filter_map(|t| t.tokens.last())
         .map(|t| t.start_window.hi.finite().map(|h| h - plan.origin))
         .try_fold(0i64, |acc, h| Some(acc.max(h?)))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn routes_agree_only_when_both_decide_alike() {
+        assert_eq!(agreement(true, Verdict::Winning), Some(true));
+        assert_eq!(agreement(false, Verdict::Losing), Some(true));
+        assert_eq!(agreement(true, Verdict::Losing), Some(false));
+        assert_eq!(agreement(false, Verdict::Winning), Some(false));
+        assert_eq!(agreement(true, Verdict::Unknown), None);
+        assert_eq!(agreement(false, Verdict::Unknown), None);
+    }
+
+    #[test]
+    fn a_panic_message_is_kept() {
+        let p = std::panic::catch_unwind(|| panic!("boom {}", 7)).unwrap_err();
+        assert_eq!(panic_message(p.as_ref()), "boom 7");
+        let p = std::panic::catch_unwind(|| panic!("static")).unwrap_err();
+        assert_eq!(panic_message(p.as_ref()), "static");
+    }
+
+    #[test]
+    fn stage_names_match_the_json() {
+        for s in [
+            Stage::Parse,
+            Stage::Check,
+            Stage::Plan,
+            Stage::Verify,
+            Stage::DcNative,
+            Stage::DcGame,
+            Stage::Optimal,
+            Stage::Controller,
+            Stage::Simulate,
+        ] {
+            assert_eq!(serde_json::to_value(s).unwrap(), s.name());
+        }
+    }
 }

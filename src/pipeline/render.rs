@@ -119,13 +119,15 @@ fn verdicts(r: &PipelineReport) -> Vec<String> {
         });
     }
     if let Some(c) = &r.controller {
+        let size = match (c.strategy_states, c.strategy_rules) {
+            (Some(states), Some(rules)) => format!("{states} discrete states, {rules} rules"),
+            _ => format!("{} constraints, {} waits", c.constraints, c.waits),
+        };
         out.push(format!(
-            "controller: {} ({} route): {} time points, {} constraints, {} waits, {} bytes",
+            "controller: {} ({} route): {} time points, {size}, {} bytes",
             kind_label(c.kind),
             c.route,
             c.time_points,
-            c.constraints,
-            c.waits,
             c.bytes
         ));
     }
