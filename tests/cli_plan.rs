@@ -190,6 +190,57 @@ fn an_infeasible_instance_exits_1() {
     let (code, stdout, _) = plan(d.to_str().unwrap(), p.to_str().unwrap(), &[]);
     assert_eq!(code, 1, "{stdout}");
     assert!(stdout.contains("search space exhausted"), "{stdout}");
+    // A bundled one: three pictures with 20 s of tolerance do not fit (DESIGN §7).
+    let (d, p) = rover("p3-w1-f20");
+    let (code, stdout, _) = plan(&d, &p, &["--format", "json"]);
+    assert_eq!(code, 1, "{stdout}");
+    assert_eq!(json(&stdout)["plan"]["status"], "no_plan");
+}
+
+#[test]
+fn a_won_game_gives_the_strategy_controller_and_the_optimal_bound() {
+    let dir = tmp("tiny");
+    std::fs::create_dir_all(&dir).unwrap();
+    let (d, p) = (dir.join("tiny.ddl"), dir.join("tiny.pdl"));
+    std::fs::write(
+        &d,
+        "DOMAIN TINY {
+	TEMPORAL_MODULE temporal_module = [0, 100], 100;
+	COMP_TYPE SingletonStateVariable ArmType (Idle(), Moving(), Done())
+	{
+		VALUE Idle() [1, +INF] MEETS { Moving(); }
+		VALUE <u> Moving() [5, 10] MEETS { Done(); }
+		VALUE Done() [1, +INF] MEETS { Idle(); }
+	}
+	COMPONENT Arm {FLEXIBLE arm(primitive)} : ArmType;
+}
+",
+    )
+    .unwrap();
+    std::fs::write(
+        &p,
+        "PROBLEM TINY_P (DOMAIN TINY) {
+	a0 <fact> Arm.arm.Idle() AT [0, 0] [1, +INF] [1, +INF];
+	g <goal> Arm.arm.Done() AT [0, +INF] [1, +INF] [1, +INF];
+}
+",
+    )
+    .unwrap();
+    let (d, p) = (d.to_str().unwrap(), p.to_str().unwrap());
+    let (code, stdout, stderr) = plan(d, p, &["--optimal", "--format", "json"]);
+    assert_eq!(code, 0, "{stderr}");
+    let v = json(&stdout);
+    assert_eq!(v["game_dc"]["verdict"], "winning");
+    assert_eq!(v["optimal"]["worst_case"]["value"], 100);
+    assert_eq!(v["controller"]["kind"]["type"], "tga_strategy");
+    assert_eq!(v["controller"]["route"], "game");
+    assert_eq!(v["simulation"]["violations"], 0);
+    let (code, stdout, _) = plan(d, p, &["--controller", "dispatcher", "--format", "json"]);
+    assert_eq!(code, 0);
+    assert_eq!(
+        json(&stdout)["controller"]["kind"]["type"],
+        "stnu_dispatcher"
+    );
 }
 
 #[test]
