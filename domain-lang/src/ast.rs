@@ -450,7 +450,7 @@ pub struct Arg {
     /// The variable.
     pub var: Var,
     /// `= literal`, if written.
-    pub binding: Option<Literal>,
+    pub binding: Option<Box<Literal>>,
 }
 
 /// A constant: a number or an enumeration literal.
@@ -840,7 +840,7 @@ pub struct Expr {
     /// First through last term.
     pub span: Span,
     /// Terms in order.
-    pub terms: SmallVec<[Term; 2]>,
+    pub terms: SmallVec<[Term; 1]>,
 }
 
 /// `[±] [coefficient *] atom`. Every term after the first has a sign (the `+`/`-` joining it).

@@ -1227,7 +1227,7 @@ impl<'t> Parser<'t> {
         }
         let var = self.var();
         let binding = if self.eat(TokenKind::Eq).is_some() {
-            Some(self.literal()?)
+            Some(Box::new(self.literal()?))
         } else {
             None
         };

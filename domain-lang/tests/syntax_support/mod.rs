@@ -127,7 +127,7 @@ fn decision(d: &Decision) -> Node {
         .iter()
         .map(|a| {
             let mut k = vec![var(&a.var)];
-            k.extend(a.binding.iter().map(|b| match b {
+            k.extend(a.binding.iter().map(|b| match &**b {
                 Literal::Number(n) => number(n),
                 Literal::Name(i) => ident(i),
             }));
