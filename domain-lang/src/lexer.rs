@@ -289,11 +289,12 @@ fn lex_into<const GRAMMAR: bool>(
 ) {
     let bytes = &text.as_bytes()[..text.len().min(u32::MAX as usize)];
     let n = bytes.len();
-    // Real files have about one token per 3.5 bytes; reserving for one per 3 avoids
-    // regrowing (and copying) the vectors on large inputs.
-    tokens.reserve(n / 3 + 1);
+    // Real files have one token per 2 (dense generated domains) to 4 bytes. Reserving for
+    // one per 2 avoids regrowing (copying megabytes) on large inputs; the pages of a large
+    // reservation that are never written cost nothing.
+    tokens.reserve(n / 2 + 1);
     if GRAMMAR {
-        grammar.reserve(n / 3 + 1);
+        grammar.reserve(n / 2 + 1);
     }
     // A byte-order mark, as some editors write, is not content.
     let mut i = if bytes.starts_with(BOM.as_bytes()) {

@@ -987,13 +987,35 @@ impl DomainLowerer {
     fn run(&mut self, ast: &ast::Domain) {
         self.temporal_module(ast);
         let items = || ast.items.iter();
+        // The tree gives the sizes of the big model vectors: one allocation each, no regrowth.
+        let (mut types, mut values, mut components, mut timelines) = (0, 0, 0, 0);
+        for it in items() {
+            match it {
+                ast::DomainItem::CompType(t) => {
+                    types += 1;
+                    values += match &t.def {
+                        ast::CompTypeDef::StateVariable(sv) => sv.signatures.len(),
+                        ast::CompTypeDef::Resource(_) => 2,
+                    };
+                }
+                ast::DomainItem::Component(c) => {
+                    components += 1;
+                    timelines += c.timelines.len();
+                }
+                _ => {}
+            }
+        }
+        self.dom.component_types.reserve(types);
+        self.dom.values.reserve(values);
+        self.dom.components.reserve(components);
+        self.dom.timelines.reserve(timelines);
         for it in items() {
             if let ast::DomainItem::ParType(p) = it {
                 self.param_type(p);
             }
         }
         // Values first (so MEETS blocks can name values declared later in the header).
-        let mut types = Vec::new();
+        let mut types = Vec::with_capacity(types);
         for it in items() {
             if let ast::DomainItem::CompType(t) = it {
                 types.push((t, self.component_type(t)));

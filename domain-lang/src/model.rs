@@ -96,6 +96,10 @@ impl<I: Id, T> IdVec<I, T> {
             _id: PhantomData,
         }
     }
+    /// Make room for `additional` more items (one allocation for a known count).
+    pub fn reserve(&mut self, additional: usize) {
+        self.items.reserve(additional);
+    }
     /// Append `item`, returning its id.
     pub fn push(&mut self, item: T) -> I {
         let id = I::from_index(self.items.len());
