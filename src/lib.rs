@@ -61,7 +61,6 @@ pub mod encode;
 pub mod exec;
 pub mod pipeline;
 pub mod plan_cmd;
-pub mod reachability;
 pub mod rover;
 pub mod sweep;
 pub mod vv;
