@@ -19,6 +19,8 @@ use domain_lang::diagnostic::{self, SourceFile};
 use domain_lang::lower::{analyze, Diagnostics};
 use domain_lang::model::{Controllability, Domain, Problem, TokenKind};
 
+use crate::reachability::Reachability;
+
 /// Why the input files could not even be read.
 #[derive(Debug, thiserror::Error)]
 pub enum CheckError {
@@ -53,12 +55,15 @@ pub struct CheckReport {
     pub domain: Option<DomainSummary>,
     /// Summary of the problem, when it and the domain have no error.
     pub problem: Option<ProblemSummary>,
+    /// The values reachable by the domain alone ([`crate::reachability`]), when asked and the
+    /// inputs have no error (`Err`: the generated model was rejected, a bug).
+    pub reachability: Option<Result<Reachability, String>>,
 }
 
 impl CheckReport {
-    /// No error (warnings allowed).
+    /// No error (warnings allowed), and the reachability check (if asked) ran.
     pub fn is_valid(&self) -> bool {
-        !self.diagnostics.has_errors()
+        !self.diagnostics.has_errors() && !matches!(self.reachability, Some(Err(_)))
     }
 }
 
@@ -128,23 +133,49 @@ fn read(path: &Path) -> Result<SourceFile, CheckError> {
 
 /// Read, parse, lower and validate `domain` and the optional `problem`.
 pub fn check_files(domain: &Path, problem: Option<&Path>) -> Result<CheckReport, CheckError> {
+    check_files_with(domain, problem, false)
+}
+
+/// [`check_files`], with the domain's value reachability when `reachability` is set
+/// (`keen check --reachability`).
+pub fn check_files_with(
+    domain: &Path,
+    problem: Option<&Path>,
+    reachability: bool,
+) -> Result<CheckReport, CheckError> {
     let domain_file = read(domain)?;
     let problem_file = problem.map(read).transpose()?;
-    Ok(check_sources(domain_file, problem_file))
+    Ok(check_sources_with(domain_file, problem_file, reachability))
 }
 
 /// [`check_files`] on texts already read.
 pub fn check_sources(domain_file: SourceFile, problem_file: Option<SourceFile>) -> CheckReport {
+    check_sources_with(domain_file, problem_file, false)
+}
+
+/// [`check_files_with`] on texts already read.
+pub fn check_sources_with(
+    domain_file: SourceFile,
+    problem_file: Option<SourceFile>,
+    reachability: bool,
+) -> CheckReport {
     let a = analyze(
         &domain_file.text,
         problem_file.as_ref().map(|f| f.text.as_str()),
     );
+    let reachability = match (&a.domain, reachability && !a.diagnostics.has_errors()) {
+        (Some(d), true) => Some(
+            crate::reachability::reachability(d, a.problem.as_ref()).map_err(|e| e.to_string()),
+        ),
+        _ => None,
+    };
     CheckReport {
         domain: a.domain.as_ref().map(summarize_domain),
         problem: a.problem.as_ref().map(summarize_problem),
         domain_file,
         problem_file,
         diagnostics: a.diagnostics,
+        reachability,
     }
 }
 
@@ -236,6 +267,11 @@ pub fn render_text(r: &CheckReport) -> String {
             p.name, p.facts, p.goals, p.observations, p.relations, p.origin, p.horizon
         );
     }
+    match &r.reachability {
+        Some(Ok(reach)) => out += &crate::reachability::render_text(reach),
+        Some(Err(e)) => out += &format!("error: reachability: {e}\n"),
+        None => {}
+    }
     let (e, w) = (r.diagnostics.error_count(), r.diagnostics.warning_count());
     out += &format!(
         "{}: {e} error(s), {w} warning(s)\n",
@@ -252,6 +288,8 @@ struct JsonReport<'a> {
     diagnostics: Vec<serde_json::Value>,
     domain: Option<&'a DomainSummary>,
     problem: Option<&'a ProblemSummary>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    reachability: Option<serde_json::Value>,
 }
 
 /// The JSON rendering: `{valid, errors, warnings, diagnostics: [...], domain, problem}`, each
@@ -277,6 +315,10 @@ pub fn render_json(r: &CheckReport) -> serde_json::Value {
         diagnostics,
         domain: r.domain.as_ref(),
         problem: r.problem.as_ref(),
+        reachability: r.reachability.as_ref().map(|x| match x {
+            Ok(reach) => crate::reachability::render_json(reach),
+            Err(e) => serde_json::json!({ "error": e }),
+        }),
     };
     serde_json::to_value(report).unwrap_or(serde_json::Value::Null)
 }

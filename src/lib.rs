@@ -61,8 +61,8 @@ pub mod encode;
 pub mod exec;
 pub mod pipeline;
 pub mod plan_cmd;
+pub mod reachability;
 pub mod rover;
-pub mod sweep;
 pub mod vv;
 
 /// Exit codes shared by every subcommand of the `keen` binary (DESIGN §8).

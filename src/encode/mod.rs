@@ -91,11 +91,48 @@
 
 use std::fmt::Write as _;
 
-use domain_lang::model::{Controllability as DomCtl, Domain};
-use domain_lang::time::Bound;
+use domain_lang::model::Domain;
 use planner::plan::Plan;
 pub use planner::temporal::Semantics;
 use planner::temporal::Stnu;
+
+mod analysis;
+mod print;
+pub(crate) mod statevar;
+
+/// Which reductions [`GameNet::to_model_with`] applies (all by default). Each keeps the game's
+/// verdict exact (module docs); switching them off gives the plain encoding, for measuring.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct EncodeOptions {
+    /// Guard controllable points with the distances the network implies w.r.t. the origin,
+    /// the lane predecessor and the points strictly before them.
+    pub implied_guards: bool,
+    /// Monitor no constraint that the others imply.
+    pub drop_redundant: bool,
+    /// `t` for pinned points, lane clocks wherever they stay exact, no dead resets.
+    pub clock_reduction: bool,
+}
+
+impl Default for EncodeOptions {
+    fn default() -> Self {
+        EncodeOptions {
+            implied_guards: true,
+            drop_redundant: true,
+            clock_reduction: true,
+        }
+    }
+}
+
+impl EncodeOptions {
+    /// No reduction: the plain encoding.
+    pub fn plain() -> Self {
+        EncodeOptions {
+            implied_guards: false,
+            drop_redundant: false,
+            clock_reduction: false,
+        }
+    }
+}
 
 /// Why a model could not be built.
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
@@ -373,7 +410,7 @@ impl GameNet {
                 }
                 owner[p] = true;
             }
-            let statevar = statevar_of(domain, tl)?;
+            let statevar = StateVarSpec::of_timeline(domain, tl)?;
             lanes.push(Lane {
                 name,
                 points,
@@ -461,540 +498,15 @@ impl GameNet {
         Ok(self)
     }
 
-    /// Prints the network as `.xta` with its query.
+    /// Prints the network as `.xta` with its query, with every reduction
+    /// ([`EncodeOptions::default`]).
     pub fn to_model(&self) -> Result<Model, EncodeError> {
-        Printer::new(self).print()
-    }
-}
-
-fn statevar_of(
-    domain: &Domain,
-    tl: &planner::plan::Timeline,
-) -> Result<Option<StateVarSpec>, EncodeError> {
-    let Some(cid) = domain.component_by_name(&tl.component) else {
-        return Ok(None);
-    };
-    let ty = domain.components[cid].ty;
-    let vids = &domain.component_types[ty].values;
-    let values: Vec<String> = vids
-        .iter()
-        .map(|&v| domain.values[v].name.clone())
-        .collect();
-    let index = |v| vids.iter().position(|&x| x == v);
-    let mut succ = vec![vec![false; vids.len()]; vids.len()];
-    let mut duration = Vec::new();
-    let mut controllable = Vec::new();
-    for (i, &v) in vids.iter().enumerate() {
-        let val = &domain.values[v];
-        for t in &val.transitions {
-            if let Some(j) = index(t.to) {
-                succ[i][j] = true;
-            }
-        }
-        let lo = match val.duration.lb {
-            Bound::Finite(x) => x.max(0),
-            _ => 0,
-        };
-        let hi = match val.duration.ub {
-            Bound::Finite(x) => Some(x),
-            _ => None,
-        };
-        duration.push((lo, hi));
-        controllable.push(val.controllability == DomCtl::Controllable);
-    }
-    let mut tokens = Vec::new();
-    for tok in &tl.tokens {
-        let Some(i) = values.iter().position(|v| *v == tok.value) else {
-            return Err(EncodeError::Plan(format!(
-                "timeline {}: value `{}` is not a value of its component type",
-                tl.qualified_name(),
-                tok.value
-            )));
-        };
-        tokens.push(i);
-    }
-    Ok(Some(StateVarSpec {
-        values,
-        succ,
-        duration,
-        controllable,
-        tokens,
-    }))
-}
-
-/// Where a point's clocks live.
-#[derive(Clone, Copy, Debug)]
-struct PointInfo {
-    lane: usize,
-    pos: usize,
-}
-
-struct Printer<'a> {
-    g: &'a GameNet,
-    info: Vec<Option<PointInfo>>,
-    ctg_of: Vec<Option<usize>>,
-    /// Which points need `ex_` variables.
-    need_ex: Vec<bool>,
-    /// Readers of each point's exact clock: the points whose execution, or whose pending
-    /// state (watches, contingent links), reads it.
-    readers: Vec<Vec<usize>>,
-    lane_clock_used: Vec<bool>,
-    /// Watches `(A, B, w)` for the Observer.
-    watches: Vec<(usize, usize, i64)>,
-    /// Checks at `A`'s execution: `B` executed at least `m` before.
-    checks: Vec<Vec<(usize, i64)>>,
-    /// Some constraint can never hold (e.g. a point before the origin).
-    always_violated: bool,
-}
-
-impl<'a> Printer<'a> {
-    fn new(g: &'a GameNet) -> Self {
-        let n = g.names.len();
-        let mut info = vec![None; n];
-        for (l, lane) in g.lanes.iter().enumerate() {
-            for (pos, &p) in lane.points.iter().enumerate() {
-                info[p] = Some(PointInfo { lane: l, pos });
-            }
-        }
-        let mut ctg_of = vec![None; n];
-        for (i, c) in g.ctgs.iter().enumerate() {
-            ctg_of[c.contingent] = Some(i);
-        }
-        let mut p = Printer {
-            g,
-            info,
-            ctg_of,
-            need_ex: vec![false; n],
-            readers: vec![Vec::new(); n],
-            lane_clock_used: vec![false; g.lanes.len()],
-            watches: Vec::new(),
-            checks: vec![Vec::new(); n],
-            always_violated: false,
-        };
-        for (l, lane) in g.lanes.iter().enumerate() {
-            if lane.statevar.is_some() {
-                p.lane_clock_used[l] = true;
-            }
-        }
-        for r in &g.reqs {
-            if let Some(u) = r.hi {
-                p.upper(r.from, r.to, u);
-            }
-            if let Some(l) = r.lo {
-                p.upper(r.to, r.from, l.checked_neg().unwrap_or(i64::MAX));
-            }
-        }
-        for c in &g.ctgs {
-            p.need_ex[c.activation] = true;
-            p.readers[c.activation].push(c.contingent);
-        }
-        p
+        self.to_model_with(&EncodeOptions::default())
     }
 
-    /// Monitors `B − A ≤ w`.
-    fn upper(&mut self, a: usize, b: usize, w: i64) {
-        let origin = self.g.origin;
-        if Some(b) == origin {
-            if w < 0 {
-                // `A` at least `−w` after time 0: a check against `t`.
-                self.checks[a].push((b, -w));
-            }
-            return; // `B` (the origin) always executes first, so `B − A ≤ 0 ≤ w`.
-        }
-        if Some(a) == origin && w < 0 {
-            self.always_violated = true;
-            return;
-        }
-        if w >= 0 {
-            self.need_ex[a] = true;
-            self.need_ex[b] = true;
-            if w > 0 {
-                // Read only while `B` is pending.
-                self.readers[a].push(b);
-            } else if let Some(i) = self.info[a] {
-                self.lane_clock_used[i.lane] = true;
-            }
-            self.watches.push((a, b, w));
-        } else {
-            self.need_ex[b] = true;
-            self.readers[b].push(a);
-            self.checks[a].push((b, -w));
-        }
-    }
-
-    fn ex(&self, p: usize) -> Option<String> {
-        (Some(p) != self.g.origin).then(|| format!("ex_{}", self.g.names[p]))
-    }
-
-    fn lane_clock(&self, l: usize) -> String {
-        format!("c_{}", self.g.lanes[l].name)
-    }
-
-    /// The lane clock when every reader of `p`'s clock is `p`'s lane successor (or `p` ends its
-    /// lane), a dedicated clock otherwise.
-    fn exact_clock(&self, p: usize) -> (String, bool) {
-        if Some(p) == self.g.origin {
-            return ("t".into(), false);
-        }
-        let Some(i) = self.info[p] else {
-            return (format!("x_{}", self.g.names[p]), true);
-        };
-        let lane = &self.g.lanes[i.lane];
-        let last = i.pos + 1 == lane.points.len();
-        let next = lane.points.get(i.pos + 1).copied();
-        if last || self.readers[p].iter().all(|&r| Some(r) == next) {
-            (self.lane_clock(i.lane), false)
-        } else {
-            (format!("x_{}", self.g.names[p]), true)
-        }
-    }
-
-    /// Clock shown to a `w == 0` watch on `A`: any clock reset at or after `A`.
-    fn late_clock(&self, a: usize) -> String {
-        if Some(a) == self.g.origin {
-            return "t".into();
-        }
-        match self.info[a] {
-            Some(i) => self.lane_clock(i.lane),
-            None => self.exact_clock(a).0,
-        }
-    }
-
-    fn print(mut self) -> Result<Model, EncodeError> {
-        let g = self.g;
-        let n = g.names.len();
-        // Dedicated clocks.
-        let mut dedicated = vec![false; n];
-        for p in 0..n {
-            if !self.readers[p].is_empty() {
-                let (_, own) = self.exact_clock(p);
-                dedicated[p] = own;
-                if !own {
-                    if let Some(i) = self.info[p] {
-                        if Some(p) != g.origin {
-                            self.lane_clock_used[i.lane] = true;
-                        }
-                    }
-                }
-            }
-        }
-        let mut clocks: Vec<String> = Vec::new();
-        if g.origin.is_some() {
-            clocks.push("t".into());
-        }
-        for (l, used) in self.lane_clock_used.iter().enumerate() {
-            if *used {
-                clocks.push(self.lane_clock(l));
-            }
-        }
-        for p in 0..n {
-            if dedicated[p] {
-                clocks.push(format!("x_{}", g.names[p]));
-            }
-        }
-        let mut out = String::with_capacity(4096);
-        let mut size = ModelSize::default();
-        let _ = writeln!(
-            out,
-            "// keen::encode: flexible plan / STNU as a timed game (scale {} per unit)",
-            g.scale
-        );
-        if !clocks.is_empty() {
-            let _ = writeln!(out, "clock {};", clocks.join(", "));
-        }
-        size.clocks = clocks.len();
-        let exs: Vec<String> = (0..n)
-            .filter(|&p| self.need_ex[p])
-            .filter_map(|p| self.ex(p))
-            .collect();
-        for e in &exs {
-            let _ = writeln!(out, "int[0,1] {e};");
-        }
-        let has_sv = g.lanes.iter().any(|l| l.statevar.is_some());
-        if has_sv {
-            let _ = writeln!(out, "int[0,1] bad;");
-        }
-        let _ = writeln!(out, "chan viol;");
-        for lane in &g.lanes {
-            if let Some(sv) = &lane.statevar {
-                let mut chans: Vec<String> = sv
-                    .values
-                    .iter()
-                    .map(|v| format!("ch_{}_{}", lane.name, ident(v)))
-                    .collect();
-                chans.push(format!("ch_{}_end", lane.name));
-                let _ = writeln!(out, "chan {};", chans.join(", "));
-            }
-        }
-        let mut system = Vec::new();
-        for l in 0..g.lanes.len() {
-            self.print_lane(l, &mut out, &mut size, &mut system);
-        }
-        for l in 0..g.lanes.len() {
-            if g.lanes[l].statevar.is_some() {
-                self.print_statevar(l, &mut out, &mut size, &mut system);
-            }
-        }
-        // Observer.
-        let mut obs = Vec::new();
-        obs.push("OK -u-> Error { sync viol?; }".to_string());
-        if has_sv {
-            obs.push("OK -u-> Error { guard bad == 1; }".to_string());
-        }
-        if self.always_violated {
-            obs.push("OK -u-> Error { }".to_string());
-        }
-        for &(a, b, w) in &self.watches {
-            let mut guard = Vec::new();
-            guard.extend(self.ex(a).map(|e| format!("{e} == 1")));
-            guard.extend(self.ex(b).map(|e| format!("{e} == 0")));
-            let clock = if w > 0 {
-                self.exact_clock(a).0
-            } else {
-                self.late_clock(a)
-            };
-            guard.push(format!("{clock} > {w}"));
-            obs.push(format!("OK -u-> Error {{ guard {}; }}", guard.join(" && ")));
-        }
-        let _ = writeln!(
-            out,
-            "process Observer() {{\nstate OK, Error;\ninit OK;\ntrans\n  {};\n}}",
-            obs.join(",\n  ")
-        );
-        size.locations += 2;
-        size.edges += obs.len();
-        system.push("Observer".to_string());
-        let _ = writeln!(out, "system {};", system.join(", "));
-        let goals: Vec<String> = g
-            .lanes
-            .iter()
-            .map(|l| format!("L_{}.goal", l.name))
-            .collect();
-        let goal = if goals.is_empty() {
-            "true".to_string()
-        } else {
-            goals.join(" && ")
-        };
-        let query = format!("control: A[ !Observer.Error U (Observer.OK && {goal}) ]");
-        size.bytes = out.len();
-        Ok(Model {
-            xta: out,
-            query,
-            size,
-        })
-    }
-
-    /// Guard conjuncts that a contingent link puts on `p`'s execution, and the guard of the
-    /// controller's edge that makes nature act at its deadline.
-    fn contingent_guards(&self, p: usize) -> Option<(Vec<String>, String)> {
-        let c = self.g.ctgs[self.ctg_of[p]?];
-        let (clock, _) = self.exact_clock(c.activation);
-        let mut guard: Vec<String> = self
-            .ex(c.activation)
-            .map(|e| format!("{e} == 1"))
-            .into_iter()
-            .collect();
-        let mut force = guard.clone();
-        force.push(format!("{clock} >= {}", c.hi));
-        guard.push(format!("{clock} >= {}", c.lo));
-        guard.push(format!("{clock} <= {}", c.hi));
-        Some((guard, force.join(" && ")))
-    }
-
-    fn print_lane(
-        &self,
-        l: usize,
-        out: &mut String,
-        size: &mut ModelSize,
-        system: &mut Vec<String>,
-    ) {
-        let g = self.g;
-        let lane = &g.lanes[l];
-        let mut edges = Vec::new();
-        let mut committed = Vec::new();
-        for (pos, &p) in lane.points.iter().enumerate() {
-            let from = &lane.locations[pos];
-            let to = &lane.locations[pos + 1];
-            let mut assign = Vec::new();
-            assign.extend(
-                self.ex(p)
-                    .filter(|_| self.need_ex[p])
-                    .map(|e| format!("{e} = 1")),
-            );
-            if self.lane_clock_used[l] {
-                assign.push(format!("{} = 0", self.lane_clock(l)));
-            }
-            let (clock, own) = self.exact_clock(p);
-            if own {
-                assign.push(format!("{clock} = 0"));
-            }
-            // Entering token `k` of the timeline, or its end.
-            let sync = lane.statevar.as_ref().map(|sv| {
-                let k = pos + 1 - usize::from(lane.locations[0] == "init");
-                match sv.tokens.get(k) {
-                    Some(&v) => format!("ch_{}_{}", lane.name, ident(&sv.values[v])),
-                    None => format!("ch_{}_end", lane.name),
-                }
-            });
-            let body = |guard: &[String], sync: Option<&str>, assign: &[String]| {
-                let mut s = String::new();
-                if !guard.is_empty() {
-                    let _ = write!(s, " guard {};", guard.join(" && "));
-                }
-                if let Some(c) = sync {
-                    let _ = write!(s, " sync {c};");
-                }
-                if !assign.is_empty() {
-                    let _ = write!(s, " assign {};", assign.join(", "));
-                }
-                s
-            };
-            let checks = &self.checks[p];
-            match self.contingent_guards(p) {
-                None => {
-                    let mut guard = Vec::new();
-                    for &(b, m) in checks {
-                        guard.extend(self.ex(b).map(|e| format!("{e} == 1")));
-                        guard.push(format!("{} >= {m}", self.exact_clock(b).0));
-                    }
-                    let s = sync.as_ref().map(|c| format!("{c}!"));
-                    edges.push(format!(
-                        "{from} -> {to} {{{} }}",
-                        body(&guard, s.as_deref(), &assign)
-                    ));
-                }
-                Some((guard, force)) => {
-                    // Nature's edges, from the waiting location and from the committed
-                    // location where the controller makes nature act at its deadline.
-                    let hold = format!("f{pos}");
-                    for src in [from, &hold] {
-                        let s = sync.as_ref().map(|c| format!("{c}!"));
-                        edges.push(format!(
-                            "{src} -u-> {to} {{{} }}",
-                            body(&guard, s.as_deref(), &assign)
-                        ));
-                        for &(b, m) in checks {
-                            if let Some(e) = self.ex(b) {
-                                let mut bg = guard.clone();
-                                bg.push(format!("{e} == 0"));
-                                edges.push(format!(
-                                    "{src} -u-> {to} {{{} }}",
-                                    body(&bg, Some("viol!"), &assign)
-                                ));
-                            }
-                            let mut bg = guard.clone();
-                            bg.push(format!("{} < {m}", self.exact_clock(b).0));
-                            edges.push(format!(
-                                "{src} -u-> {to} {{{} }}",
-                                body(&bg, Some("viol!"), &assign)
-                            ));
-                        }
-                    }
-                    edges.push(format!("{from} -> {hold} {{ guard {force}; }}"));
-                    committed.push(hold);
-                }
-            }
-        }
-        let mut locs = lane.locations.clone();
-        locs.extend(committed.iter().cloned());
-        let commit = if committed.is_empty() {
-            String::new()
-        } else {
-            format!("commit {};\n", committed.join(", "))
-        };
-        let _ = writeln!(
-            out,
-            "process L_{}() {{\nstate {};\n{commit}init {};\ntrans\n  {};\n}}",
-            lane.name,
-            locs.join(", "),
-            locs[0],
-            edges.join(",\n  ")
-        );
-        size.locations += locs.len();
-        size.edges += edges.len();
-        system.push(format!("L_{}", lane.name));
-    }
-
-    fn print_statevar(
-        &self,
-        l: usize,
-        out: &mut String,
-        size: &mut ModelSize,
-        system: &mut Vec<String>,
-    ) {
-        let lane = &self.g.lanes[l];
-        let Some(sv) = &lane.statevar else { return };
-        let clock = self.lane_clock(l);
-        let vname = |v: usize| format!("v_{}", ident(&sv.values[v]));
-        let chan = |v: Option<usize>| match v {
-            Some(v) => format!("ch_{}_{}", lane.name, ident(&sv.values[v])),
-            None => format!("ch_{}_end", lane.name),
-        };
-        let starts_at_init = lane.locations[0] == "init";
-        let mut locs: Vec<String> = (0..sv.values.len()).map(vname).collect();
-        locs.push("done".into());
-        let init = if starts_at_init {
-            locs.push("init".into());
-            "init".to_string()
-        } else {
-            vname(sv.tokens[0])
-        };
-        let mut edges = Vec::new();
-        if starts_at_init {
-            for v in 0..sv.values.len() {
-                edges.push(format!(
-                    "init -> {} {{ sync {}?; }}",
-                    vname(v),
-                    chan(Some(v))
-                ));
-            }
-        }
-        for u in 0..sv.values.len() {
-            let arrow = if sv.controllable[u] { "->" } else { "-u->" };
-            let (dmin, dmax) = sv.duration[u];
-            let targets = (0..sv.values.len()).map(Some).chain(std::iter::once(None));
-            for v in targets {
-                let target = v.map_or("done".to_string(), vname);
-                let ok = v.map_or(true, |v| sv.succ[u][v]);
-                if ok {
-                    edges.push(format!(
-                        "{} {arrow} {target} {{ sync {}?; }}",
-                        vname(u),
-                        chan(v)
-                    ));
-                } else {
-                    edges.push(format!(
-                        "{} -u-> {target} {{ sync {}?; assign bad = 1; }}",
-                        vname(u),
-                        chan(v)
-                    ));
-                }
-                if dmin > 0 {
-                    edges.push(format!(
-                        "{} -u-> {target} {{ guard {clock} < {dmin}; sync {}?; assign bad = 1; }}",
-                        vname(u),
-                        chan(v)
-                    ));
-                }
-                if let Some(dmax) = dmax {
-                    edges.push(format!(
-                        "{} -u-> {target} {{ guard {clock} > {dmax}; sync {}?; assign bad = 1; }}",
-                        vname(u),
-                        chan(v)
-                    ));
-                }
-            }
-        }
-        let _ = writeln!(
-            out,
-            "process SV_{}() {{\nstate {};\ninit {init};\ntrans\n  {};\n}}",
-            lane.name,
-            locs.join(", "),
-            edges.join(",\n  ")
-        );
-        size.locations += locs.len();
-        size.edges += edges.len();
-        system.push(format!("SV_{}", lane.name));
+    /// Prints the network as `.xta` with its query, with the reductions of `opts`.
+    pub fn to_model_with(&self, opts: &EncodeOptions) -> Result<Model, EncodeError> {
+        print::Printer::new(self, opts)?.print()
     }
 }
 
