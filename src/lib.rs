@@ -63,6 +63,7 @@ pub mod pipeline;
 pub mod plan_cmd;
 pub mod reachability;
 pub mod rover;
+pub mod sweep;
 pub mod vv;
 
 /// Exit codes shared by every subcommand of the `keen` binary (DESIGN §8).

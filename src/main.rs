@@ -72,6 +72,10 @@ enum Command {
         /// Skip the game route (the native DC check alone).
         #[arg(long)]
         no_game: bool,
+        /// auto: the game's winning strategy when the game route wins, else the STNU
+        /// dispatcher; dispatcher: always the STNU dispatcher.
+        #[arg(long, value_parser = ["auto", "dispatcher"], default_value = "auto")]
+        controller: String,
         /// Simulated runs against random nature (as many again against the adversary).
         #[arg(long, default_value_t = 20)]
         runs: usize,
@@ -300,6 +304,50 @@ enum Command {
         #[arg(long)]
         controller: std::path::PathBuf,
     },
+    /// The paper's benchmark (§6): every rover instance of the grid through the pipeline, in
+    /// parallel; results.csv, results.md (Figures 4-8 as tables), one SVG chart per figure
+    /// and a self-contained report.html in --out.
+    ///
+    /// A failing, panicking or timed-out instance is a row of the results, never the end of
+    /// the sweep. Exit 0 when the files are written, 2 on bad options.
+    #[command(
+        after_help = "Example:\n  keen sweep --out sweep/\n  keen sweep --pictures 1..2 --windows 1,2 --flex 0,10 --runs 5 --jobs 2 --out small/"
+    )]
+    Sweep {
+        /// Picture counts: `3`, `1..5`, `1,2,4`.
+        #[arg(long, default_value = "1..5")]
+        pictures: String,
+        /// Visibility window counts.
+        #[arg(long, default_value = "1..4")]
+        windows: String,
+        /// End tolerances of the uncontrollable activities, seconds.
+        #[arg(long, default_value = "0,10,20")]
+        flex: String,
+        /// Simulated runs per controller.
+        #[arg(long, default_value_t = 20)]
+        runs: usize,
+        /// Seed of the simulations.
+        #[arg(long, default_value_t = 1)]
+        seed: u64,
+        /// Worker threads (default: the number of cores).
+        #[arg(long)]
+        jobs: Option<usize>,
+        /// Wall-time budget of one instance, seconds (the planner gets half of it).
+        #[arg(long, default_value_t = 60.0)]
+        timeout: f64,
+        /// Search-node limit of the planner (deterministic, unlike the time limits).
+        #[arg(long, default_value_t = 100_000)]
+        max_nodes: u64,
+        /// Symbolic-state limit of one game solve (deterministic).
+        #[arg(long, default_value_t = 5_000)]
+        max_states: usize,
+        /// Wall-time limit of one game solve, seconds (a safety net behind --max-states).
+        #[arg(long, default_value_t = 10.0)]
+        game_timeout: f64,
+        /// Output directory.
+        #[arg(long)]
+        out: std::path::PathBuf,
+    },
 }
 
 fn run(cli: Cli) -> ExitCode {
@@ -317,11 +365,12 @@ fn run(cli: Cli) -> ExitCode {
             game_timeout,
             max_states,
             no_game,
+            controller,
             runs,
             sim_seed,
             allow_non_dc,
         } => {
-            use keen::pipeline::Only;
+            use keen::pipeline::{ControllerChoice, Only};
             let req = keen::plan_cmd::PlanRequest {
                 domain,
                 problem,
@@ -338,6 +387,11 @@ fn run(cli: Cli) -> ExitCode {
                 }),
                 optimal,
                 no_game,
+                controller: if controller == "dispatcher" {
+                    ControllerChoice::Dispatcher
+                } else {
+                    ControllerChoice::Auto
+                },
                 game_timeout,
                 max_states,
                 runs,
@@ -537,6 +591,37 @@ fn run(cli: Cli) -> ExitCode {
                 keen::encode::export_command(&plan, &domain, &problem, format, &out);
             print!("{stdout}");
             ExitCode::from(code)
+        }
+        Command::Sweep {
+            pictures,
+            windows,
+            flex,
+            runs,
+            seed,
+            jobs,
+            timeout,
+            max_nodes,
+            max_states,
+            game_timeout,
+            out,
+        } => {
+            let req = keen::sweep::SweepRequest {
+                pictures,
+                windows,
+                flex,
+                runs,
+                seed,
+                jobs,
+                timeout,
+                max_nodes,
+                max_states,
+                game_timeout,
+                out,
+            };
+            let o = keen::sweep::sweep_command(&req);
+            print!("{}", o.stdout);
+            eprint!("{}", o.stderr);
+            ExitCode::from(o.code)
         }
         Command::Execute { controller } => ExitCode::from(keen::exec::execute_command(&controller)),
     }
