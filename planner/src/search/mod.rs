@@ -203,9 +203,6 @@ struct State {
     start_closed: Vec<bool>,
     end_closed: Vec<bool>,
     params: Params,
-    links: Vec<(u32, u32, MInterval)>,
-    contingents: Vec<(u32, u32, MInterval)>,
-    rels: Vec<RelRec>,
     /// Union-find parent of STN points that are the same plan time point.
     uf: Vec<u32>,
     agenda: VecDeque<Flaw>,
@@ -226,6 +223,11 @@ struct Search<'a> {
     started: Instant,
     rng: Option<ChaCha8Rng>,
     non_dc_candidate: bool,
+    /// The plan network's requirement links, contingent links, and token relations along the
+    /// current branch: append-only logs, cut back when a branch returns (an undo trail).
+    links: Vec<(u32, u32, MInterval)>,
+    contingents: Vec<(u32, u32, MInterval)>,
+    rels: Vec<RelRec>,
     /// Whether the gap between two values is forced (see `forced_gap`).
     forced_pairs: std::collections::HashMap<(ValueId, ValueId), bool>,
     /// `gapmin[a][b]`: least scenario time from the end of value a to the start of value b
@@ -260,6 +262,9 @@ pub fn plan(domain: &Domain, problem: &Problem, opts: &Options) -> Result<Outcom
         started,
         rng: (opts.seed != 0).then(|| ChaCha8Rng::seed_from_u64(opts.seed)),
         non_dc_candidate: false,
+        links: Vec::new(),
+        contingents: Vec::new(),
+        rels: Vec::new(),
         forced_pairs: std::collections::HashMap::new(),
         gapmin: gap_table(domain),
         rule_reasons: domain
@@ -438,8 +443,8 @@ impl Search<'_> {
     }
 
     /// A requirement link of the plan (also posted to the STN).
-    fn require(&mut self, st: &mut State, x: u32, y: u32, b: MInterval) -> Result<bool, Stop> {
-        st.links.push((x, y, b));
+    fn require(&mut self, x: u32, y: u32, b: MInterval) -> Result<bool, Stop> {
+        self.links.push((x, y, b));
         self.stn_post(x, y, b)
     }
 
@@ -494,11 +499,11 @@ impl Search<'_> {
             return Ok(Some(idx));
         }
         if v.controllability == MCtl::Uncontrollable || external {
-            st.contingents.push((start, end, v.duration));
+            self.contingents.push((start, end, v.duration));
             if !self.stn_post(start, end, scenario(v))? {
                 return Ok(None);
             }
-        } else if !self.require(st, start, end, v.duration)? {
+        } else if !self.require(start, end, v.duration)? {
             return Ok(None);
         }
         Ok(Some(idx))
@@ -515,9 +520,6 @@ impl Search<'_> {
             start_closed: vec![false; ntl],
             end_closed: vec![false; ntl],
             params: Params::default(),
-            links: Vec::new(),
-            contingents: Vec::new(),
-            rels: Vec::new(),
             uf: Vec::new(),
             agenda: VecDeque::new(),
             n_points: 0,
@@ -567,7 +569,7 @@ impl Search<'_> {
             let (s, e) = (st.toks[idx as usize].start, st.toks[idx as usize].end);
             let v = &d.values[pt.value];
             if role == TokenRole::Observation {
-                st.contingents.push((ORIGIN, e, shift(pt.window.end)));
+                self.contingents.push((ORIGIN, e, shift(pt.window.end)));
                 let w = shift(pt.window.end);
                 let sc = match w.ub {
                     Bound::Finite(u) => MInterval {
@@ -583,18 +585,14 @@ impl Search<'_> {
                 let _ = pid;
                 continue;
             }
-            if !self
-                .require(&mut st, ORIGIN, s, shift(pt.window.start))
-                .ok()?
-                || !self
-                    .require(&mut st, ORIGIN, e, shift(pt.window.end))
-                    .ok()?
+            if !self.require(ORIGIN, s, shift(pt.window.start)).ok()?
+                || !self.require(ORIGIN, e, shift(pt.window.end)).ok()?
             {
                 return None;
             }
             if v.controllability == MCtl::Uncontrollable && role == TokenRole::Fact {
                 // The problem states what nature does for this token: narrow its contingent link.
-                let c = st
+                let c = self
                     .contingents
                     .iter_mut()
                     .rev()
@@ -602,7 +600,7 @@ impl Search<'_> {
                     .expect("contingent of a new uncontrollable token");
                 c.2 = c.2.intersect(&pt.window.duration);
             } else if !pt.window.duration.includes(&v.duration)
-                && !self.require(&mut st, s, e, pt.window.duration).ok()?
+                && !self.require(s, e, pt.window.duration).ok()?
             {
                 return None;
             }
@@ -634,7 +632,6 @@ impl Search<'_> {
                 let s = st.toks[first].start;
                 if !self
                     .require(
-                        &mut st,
                         ORIGIN,
                         s,
                         MInterval {
@@ -666,7 +663,7 @@ impl Search<'_> {
             let (a, b) = (t.from.token.0, t.to.token.0);
             let x = point_of(&st.toks[a as usize], t.from.point);
             let y = point_of(&st.toks[b as usize], t.to.point);
-            st.rels.push(RelRec {
+            self.rels.push(RelRec {
                 a,
                 pa: t.from.point,
                 b,
@@ -674,7 +671,7 @@ impl Search<'_> {
                 bounds: t.bounds,
                 reason: Rc::clone(&self.problem_reason),
             });
-            if !self.require(&mut st, x, y, t.bounds).ok()? {
+            if !self.require(x, y, t.bounds).ok()? {
                 return None;
             }
         }
@@ -728,6 +725,7 @@ impl Search<'_> {
         apply: &mut dyn FnMut(&mut Self, &mut State) -> Result<bool, Stop>,
     ) -> Result<Option<(Plan, bool)>, Stop> {
         self.stn.push();
+        let logs = (self.links.len(), self.contingents.len(), self.rels.len());
         let mut next = st.clone();
         let r = match apply(self, &mut next) {
             Ok(true) => self.dfs(next),
@@ -735,6 +733,9 @@ impl Search<'_> {
             Err(e) => Err(e),
         };
         self.stn.pop();
+        self.links.truncate(logs.0);
+        self.contingents.truncate(logs.1);
+        self.rels.truncate(logs.2);
         if matches!(r, Ok(None)) {
             self.stats.backtracks += 1;
         }
@@ -885,7 +886,7 @@ impl Search<'_> {
             );
             let x = point_of(&st.toks[a as usize], c.from.point);
             let y = point_of(&st.toks[b as usize], c.to.point);
-            st.rels.push(RelRec {
+            self.rels.push(RelRec {
                 a,
                 pa: c.from.point,
                 b,
@@ -893,25 +894,52 @@ impl Search<'_> {
                 bounds: c.bounds,
                 reason: Rc::clone(&self.rule_reasons[rule.index()]),
             });
-            if !self.require(st, x, y, c.bounds)? {
+            if !self.require(x, y, c.bounds)? {
                 return Ok(false);
             }
         }
-        for c in &r.params {
-            let vars = c.vars();
-            let refs: Vec<_> = vars.iter().map(|p: &SyncParam| p.token).collect();
-            if !concerns(&refs) {
-                continue;
-            }
-            let toks = &st.toks;
-            let mapped = map_constraint(c, |p: SyncParam| {
-                toks[tok_of(p.token).expect("known") as usize].args[p.index as usize]
-            });
+        for mapped in self.rule_params(st, trigger, rule, assigned, newest) {
             if st.params.post(mapped).is_err() {
                 return Ok(false);
             }
         }
         Ok(true)
+    }
+
+    /// The rule's parameter constraints over the trigger and `assigned` that mention the
+    /// newest target (or, when `newest` is None, only the trigger), on the tokens' variables.
+    fn rule_params(
+        &self,
+        st: &State,
+        trigger: u32,
+        rule: SyncRuleId,
+        assigned: &[u32],
+        newest: Option<u32>,
+    ) -> Vec<ParamConstraint<VarId>> {
+        use domain_lang::model::TokenRef as R;
+        let tok_of = |x: R| -> Option<u32> {
+            match x {
+                R::Trigger => Some(trigger),
+                R::Target(i) => assigned.get(i as usize).copied(),
+            }
+        };
+        let mut out = Vec::new();
+        for c in &self.d.sync_rules[rule].params {
+            let vars = c.vars();
+            let concerns = match newest {
+                None => vars.iter().all(|p| p.token == R::Trigger),
+                Some(k) => {
+                    vars.iter().any(|p| p.token == R::Target(k))
+                        && vars.iter().all(|p| tok_of(p.token).is_some())
+                }
+            };
+            if concerns {
+                out.push(map_constraint(c, |p: SyncParam| {
+                    st.toks[tok_of(p.token).expect("known") as usize].args[p.index as usize]
+                }));
+            }
+        }
+        out
     }
 
     fn target(
@@ -959,6 +987,15 @@ impl Search<'_> {
                         && !assigned.contains(&j)
                         && st.toks[j as usize].tl == tg.timeline
                         && st.toks[j as usize].value == tg.value
+                })
+                .filter(|&j| {
+                    // Skip the candidates whose parameters surely clash (no branch to clone).
+                    let mut now = assigned.clone();
+                    now.push(j);
+                    !self
+                        .rule_params(&st, trigger, rule, &now, Some(k as u32))
+                        .iter()
+                        .any(|c| st.params.refutes(c))
                 })
                 .collect();
             // Earliest first (one shortest-path pass: only when there is something to order).
@@ -1218,7 +1255,7 @@ impl Search<'_> {
             };
             st.toks[f as usize].placed = true;
             if start.is_none()
-                && !self.require(st, ORIGIN, st.toks[f as usize].start, MInterval::ZERO)?
+                && !self.require(ORIGIN, st.toks[f as usize].start, MInterval::ZERO)?
             {
                 return Ok(false);
             }
@@ -1251,7 +1288,7 @@ impl Search<'_> {
                         }
                     }
                     None => {
-                        if !self.require(st, ORIGIN, bs, MInterval::ZERO)? {
+                        if !self.require(ORIGIN, bs, MInterval::ZERO)? {
                             return Ok(false);
                         }
                     }
@@ -1260,7 +1297,6 @@ impl Search<'_> {
             None => {
                 let e = prev_end.expect("a horizon or empty gap has a token");
                 if !self.require(
-                    st,
                     ORIGIN,
                     e,
                     MInterval {
@@ -1377,7 +1413,8 @@ impl Search<'_> {
                 next_tok += 1;
             }
         }
-        let contingent_ends: Vec<u32> = st.contingents.iter().map(|c| find(&st.uf, c.1)).collect();
+        let contingent_ends: Vec<u32> =
+            self.contingents.iter().map(|c| find(&st.uf, c.1)).collect();
         let mut point = |p: u32, name: String, plan: &mut Plan| -> TimePointId {
             let r = find(&st.uf, p);
             if let Some(i) = map[r as usize] {
@@ -1403,7 +1440,7 @@ impl Search<'_> {
         let tp = |p: u32| {
             TimePointId(map[find(&st.uf, p) as usize].expect("every used point is mapped"))
         };
-        for &(x, y, b) in &st.links {
+        for &(x, y, b) in &self.links {
             let (x, y) = (tp(x), tp(y));
             if x == y && b.contains(Bound::ZERO) {
                 continue;
@@ -1417,7 +1454,7 @@ impl Search<'_> {
                 plan.network.requirements.push(link);
             }
         }
-        for &(a, c, b) in &st.contingents {
+        for &(a, c, b) in &self.contingents {
             plan.network.contingents.push(ContingentLink {
                 activation: tp(a),
                 contingent: tp(c),
@@ -1505,7 +1542,7 @@ impl Search<'_> {
                 tokens,
             });
         }
-        for r in &st.rels {
+        for r in &self.rels {
             let (Some(a), Some(b)) = (tok_id[r.a as usize], tok_id[r.b as usize]) else {
                 continue;
             };

@@ -139,6 +139,50 @@ impl Params {
         self.run(vec![idx])
     }
 
+    /// Whether `c` alone has no solution over the current domains, so that posting it would
+    /// surely wipe out (a cheap test before a branch is cloned; `false` proves nothing).
+    pub fn refutes(&self, c: &ParamConstraint<VarId>) -> bool {
+        match c {
+            ParamConstraint::Linear { terms, op, rhs } => {
+                let (mut smin, mut smax) = (0i128, 0i128);
+                for &(k, v) in terms {
+                    let Dom::Int { lo, hi } = self.doms[v.0 as usize] else {
+                        return true;
+                    };
+                    let (a, b) = (k as i128 * lo, k as i128 * hi);
+                    smin += a.min(b);
+                    smax += a.max(b);
+                }
+                let rhs = *rhs as i128;
+                match op {
+                    CmpOp::Eq => rhs < smin || rhs > smax,
+                    CmpOp::Le => smin > rhs,
+                    CmpOp::Lt => smin >= rhs,
+                    CmpOp::Ge => smax < rhs,
+                    CmpOp::Gt => smax <= rhs,
+                    CmpOp::Ne => smin == smax && smin == rhs,
+                }
+            }
+            &ParamConstraint::Enum { lhs, equal, rhs } => {
+                let Dom::Sym(mine) = &self.doms[lhs.0 as usize] else {
+                    return true;
+                };
+                let other: &[SymbolId] = match &rhs {
+                    EnumOperand::Symbol(s) => std::slice::from_ref(s),
+                    EnumOperand::Var(r) => match &self.doms[r.0 as usize] {
+                        Dom::Sym(s) => s,
+                        Dom::Int { .. } => return true,
+                    },
+                };
+                if equal {
+                    !mine.iter().any(|x| other.contains(x))
+                } else {
+                    mine.len() == 1 && other.len() == 1 && mine[0] == other[0]
+                }
+            }
+        }
+    }
+
     /// `a = b`, for two variables of the same type.
     pub fn equate(&mut self, a: VarId, b: VarId) -> Result<(), Wipeout> {
         if a == b {
@@ -430,6 +474,71 @@ mod tests {
                 rhs: 0
             })
             .is_err());
+    }
+
+    fn sym_store(doms: &[&[u32]]) -> Params {
+        let mut p = Params::default();
+        for d in doms {
+            p.doms
+                .push(Dom::Sym(d.iter().map(|&i| SymbolId(i)).collect()));
+            p.watch.push(Rc::default());
+        }
+        p
+    }
+
+    #[test]
+    fn refutes_enumeration_clashes_only() {
+        let p = sym_store(&[&[0, 1], &[2], &[1]]);
+        let eq = |a: u32, b: u32, equal: bool| ParamConstraint::Enum {
+            lhs: VarId(a),
+            equal,
+            rhs: EnumOperand::Var(VarId(b)),
+        };
+        assert!(p.refutes(&eq(0, 1, true)));
+        assert!(!p.refutes(&eq(0, 2, true)));
+        assert!(!p.refutes(&eq(0, 2, false)));
+        assert!(p.refutes(&eq(2, 2, false)));
+        for c in [eq(0, 1, true), eq(2, 2, false)] {
+            assert!(p.clone().post(c).is_err());
+        }
+    }
+
+    proptest::proptest! {
+        /// `refutes` is a sound test: when it says so, no assignment satisfies the constraint
+        /// and posting it wipes out.
+        #[test]
+        fn refutes_only_unsatisfiable_linear_constraints(
+            doms in proptest::collection::vec((-4i128..=4, 0i128..=4), 3),
+            terms in proptest::collection::vec((-3i64..=3, 0u32..3), 1..=3),
+            op in 0usize..6,
+            rhs in -12i64..=12,
+        ) {
+            let doms: Vec<(i128, i128)> = doms.iter().map(|&(lo, w)| (lo, lo + w)).collect();
+            let p = store(&doms);
+            let op = [CmpOp::Eq, CmpOp::Ne, CmpOp::Lt, CmpOp::Le, CmpOp::Gt, CmpOp::Ge][op];
+            // Merge per variable, drop zero coefficients (the model's normal form).
+            let mut merged = std::collections::BTreeMap::new();
+            for &(k, v) in &terms {
+                *merged.entry(v).or_insert(0i64) += k;
+            }
+            let terms: Vec<(i64, VarId)> =
+                merged.into_iter().filter(|&(_, k)| k != 0).map(|(v, k)| (k, VarId(v))).collect();
+            proptest::prop_assume!(!terms.is_empty());
+            let c = ParamConstraint::Linear { terms: terms.clone(), op, rhs };
+            if p.refutes(&c) {
+                proptest::prop_assert!(p.clone().post(c).is_err());
+                for x in doms[0].0..=doms[0].1 {
+                    for y in doms[1].0..=doms[1].1 {
+                        for z in doms[2].0..=doms[2].1 {
+                            let val = [x, y, z];
+                            let sum: i128 =
+                                terms.iter().map(|&(k, v)| k as i128 * val[v.0 as usize]).sum();
+                            proptest::prop_assert!(!op.holds(sum, rhs as i128));
+                        }
+                    }
+                }
+            }
+        }
     }
 
     #[test]
