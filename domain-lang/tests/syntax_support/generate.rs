@@ -1,5 +1,7 @@
 //! Generated DDL.3 domains of any size, shared by the parse and lower benches and the
 //! throughput probes.
+// Each bench and test that includes this file uses only some of the generators.
+#![allow(dead_code)]
 
 use std::fmt::Write as _;
 
