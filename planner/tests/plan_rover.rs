@@ -89,3 +89,30 @@ fn rover_instances_with_20s_tolerance_from_3_pictures_are_proved_infeasible() {
         }
     }
 }
+
+/// Any seed shuffles the order of equally ranked branches, never the answer: the same seed
+/// gives the same plan, and exhaustion proofs hold under other orders.
+#[test]
+fn seeds_change_the_order_not_the_answer() {
+    let root = common::workspace_root().join("problems/rover");
+    for seed in [1, 7] {
+        let opts = Options {
+            seed,
+            time_limit: Some(std::time::Duration::from_secs(120)),
+            node_limit: Some(200_000),
+            ..Options::default()
+        };
+        let a = run_with(&root.join("p3-w2-f10"), &opts);
+        let b = run_with(&root.join("p3-w2-f10"), &opts);
+        match (a, b) {
+            (Outcome::Found { plan: pa, .. }, Outcome::Found { plan: pb, .. }) => {
+                assert_eq!(pa.to_json(), pb.to_json(), "seed {seed}")
+            }
+            other => panic!("seed {seed}: {other:?}"),
+        }
+        match run_with(&root.join("p4-w2-f20"), &opts) {
+            Outcome::Exhausted { .. } => {}
+            other => panic!("seed {seed}: {other:?}"),
+        }
+    }
+}
