@@ -172,6 +172,9 @@ struct Parser<'t> {
 }
 
 /// The items of a reused buffer as a list of their own, leaving the buffer empty.
+// Not `mem::take`: that would hand the buffer over with its spare capacity, and the next
+// list would start again from an empty buffer.
+#[allow(clippy::drain_collect)]
 fn take_list<T>(buf: &mut Vec<T>) -> Vec<T> {
     buf.drain(..).collect()
 }
