@@ -5,8 +5,8 @@ use std::path::PathBuf;
 use std::process::{Command as Process, Stdio};
 
 use keen::exec::{
-    rover_plan, simulate, Controller, ControllerError, ControllerKind, Executive, Nature,
-    Observation, ObservationKind, Step,
+    drill_radio_plan, rover_plan, simulate, Controller, ControllerError, ControllerKind, Executive,
+    Nature, Observation, ObservationKind, Step,
 };
 use keen::rover::RoverParams;
 use planner::plan::{Controllability, Plan, TokenRole};
@@ -18,8 +18,8 @@ const NATURES: [Nature; 4] = [
     Nature::Adversarial,
 ];
 
-/// Instances of the family's classes that have a DC plan: 1 to 3 pictures, 1 to 3 windows,
-/// flexibility 0, 10, 20.
+/// Instances of the family's classes that have a DC plan: 1 to 5 pictures, 1 to 4 windows,
+/// flexibility 0, 10, 20 (p5-w4-f10 is the hardest instance with a DC plan).
 fn classes() -> Vec<RoverParams> {
     vec![
         RoverParams {
@@ -52,6 +52,21 @@ fn classes() -> Vec<RoverParams> {
             windows: 3,
             flex: 10,
         },
+        RoverParams {
+            pictures: 4,
+            windows: 2,
+            flex: 0,
+        },
+        RoverParams {
+            pictures: 4,
+            windows: 3,
+            flex: 10,
+        },
+        RoverParams {
+            pictures: 5,
+            windows: 4,
+            flex: 10,
+        },
     ]
 }
 
@@ -59,12 +74,15 @@ fn controller(p: RoverParams) -> Controller {
     Controller::from_plan(rover_plan(p).expect("rover plan")).expect("DC rover plan")
 }
 
+/// The issue's count; CI runs the tests in release. Unoptimised builds run a tenth of it.
+const RUNS: usize = if cfg!(debug_assertions) { 100 } else { 1000 };
+
 #[test]
 fn dc_rover_plans_never_break_in_1000_runs_per_nature() {
     for p in classes() {
         let c = controller(p);
         for nature in NATURES {
-            let r = simulate(&c, nature, 1000, 42);
+            let r = simulate(&c, nature, RUNS, 42);
             assert_eq!(r.violations, 0, "{p:?} {nature:?}: {:?}", r.first_failure);
             assert!(
                 r.min - 1e-9 <= r.mean && r.mean <= r.max + 1e-9,
@@ -457,66 +475,18 @@ fn synthesize_cli_refuses_a_non_dc_plan_with_the_conflict() {
     assert!(!tmp.join("never.json").exists());
 }
 
-/// A small domain whose plan's timed game solves in milliseconds: a drill (uncontrollable
-/// drilling, 5-10) and a radio that must start sending 1-3 after the drilling ends
-/// (uncontrollable sending, 2-4). `AFTER` is the reaction window; `[0, 0]` is not DC. The
-/// first plan found, DC or not when `any`, else the first DC one.
-fn tiny(after: &str, goals: usize, any: bool) -> (domain_lang::model::Domain, Plan) {
-    let d = format!(
-        "DOMAIN TINY {{
-	TEMPORAL_MODULE temporal_module = [0, 100], 100;
-	COMP_TYPE SingletonStateVariable DrillType (Idle(), Drilling()) {{
-		VALUE Idle() [1, +INF] MEETS {{ Drilling(); }}
-		VALUE <u> Drilling() [5, 10] MEETS {{ Idle(); }}
-	}}
-	COMP_TYPE SingletonStateVariable RadioType (Quiet(), Sending()) {{
-		VALUE Quiet() [1, +INF] MEETS {{ Sending(); }}
-		VALUE <u> Sending() [2, 4] MEETS {{ Quiet(); }}
-	}}
-	COMPONENT Drill {{FLEXIBLE drill(primitive)}} : DrillType;
-	COMPONENT Radio {{FLEXIBLE radio(primitive)}} : RadioType;
-	SYNCHRONIZE Radio.radio {{
-		VALUE Sending() {{
-			cd0 Drill.drill.Drilling();
-			AFTER {after} cd0;
-		}}
-	}}
-}}"
-    );
-    let goal_lines: String = (0..goals)
-        .map(|i| format!("g{i} <goal> Radio.radio.Sending() AT [0, +INF] [1, +INF] [1, +INF];\n"))
-        .collect();
-    let order: String = (1..goals)
-        .map(|i| format!("g{} BEFORE [0, +INF] g{i};\n", i - 1))
-        .collect();
-    let p = format!(
-        "PROBLEM TINY1 (DOMAIN TINY) {{
-	d0 <fact> Drill.drill.Idle() AT [0, 0] [1, +INF] [1, +INF];
-	r0 <fact> Radio.radio.Quiet() AT [0, 0] [1, +INF] [1, +INF];
-	{goal_lines}{order}}}"
-    );
-    let a = domain_lang::lower::analyze(&d, Some(&p));
-    let (Some(dom), Some(prob)) = (a.domain, a.problem) else {
-        panic!("tiny domain does not analyse: {:?}", a.diagnostics);
-    };
-    let opts = planner::search::Options {
-        allow_non_dc: any,
-        ..Default::default()
-    };
-    match planner::search::plan(&dom, &prob, &opts).unwrap() {
-        planner::search::Outcome::Found { plan, .. } => (dom, *plan),
-        o => panic!("no tiny plan: {o:?}"),
-    }
+fn tiny(after: (i64, i64), sends: usize, any: bool) -> (domain_lang::model::Domain, Plan) {
+    drill_radio_plan(after, sends, any).expect("drill/radio plan")
 }
 
-fn strategy(after: &str, goals: usize) -> Controller {
-    let (d, plan) = tiny(after, goals, false);
+fn strategy(after: (i64, i64), sends: usize) -> Controller {
+    let (d, plan) = tiny(after, sends, false);
     Controller::from_strategy(plan, &d, &tga::game::SolveOptions::default()).expect("winning game")
 }
 
 #[test]
 fn strategy_controller_never_breaks_the_plan_and_agrees_with_the_dispatcher() {
-    for (after, goals) in [("[1, 3]", 1), ("[1, 3]", 2), ("[0, 5]", 2)] {
+    for (after, goals) in [((1, 3), 1), ((1, 3), 2), ((0, 5), 2), ((2, 6), 3)] {
         let (_, plan) = tiny(after, goals, false);
         let s = strategy(after, goals);
         assert_eq!(s.kind(), ControllerKind::TgaStrategy);
@@ -524,11 +494,11 @@ fn strategy_controller_never_breaks_the_plan_and_agrees_with_the_dispatcher() {
         assert_eq!(s.ticks_per_unit(), d.ticks_per_unit());
         for nature in NATURES {
             for c in [&s, &d] {
-                let r = simulate(c, nature, 1000, 11);
+                let r = simulate(c, nature, RUNS, 11);
                 assert_eq!(
                     r.violations,
                     0,
-                    "{after} x{goals} {nature:?} {:?}: {}",
+                    "{after:?} x{goals} {nature:?} {:?}: {}",
                     c.kind(),
                     r.to_text()
                 );
@@ -540,7 +510,7 @@ fn strategy_controller_never_breaks_the_plan_and_agrees_with_the_dispatcher() {
 
 #[test]
 fn strategy_controller_round_trips_through_controller_json() {
-    let s = strategy("[1, 3]", 2);
+    let s = strategy((1, 3), 2);
     let text = s.to_json();
     assert!(text.contains("\"tga_strategy\"") && text.contains("\"strategy\""));
     let back = Controller::from_json(&text).unwrap();
@@ -573,7 +543,7 @@ fn strategy_controller_round_trips_through_controller_json() {
 #[test]
 fn a_non_dc_plan_has_no_winning_strategy_and_the_naive_dispatcher_breaks_it() {
     // Sending must start exactly when the drilling ends: no reaction time.
-    let (d, plan) = tiny("[0, 0]", 1, true);
+    let (d, plan) = tiny((0, 0), 1, true);
     match Controller::from_strategy(plan.clone(), &d, &tga::game::SolveOptions::default()) {
         Err(ControllerError::NotWinning(tga::game::Verdict::Losing)) => {}
         r => panic!("expected a losing game, got {:?}", r.map(|c| c.kind())),
@@ -597,7 +567,7 @@ fn a_non_dc_plan_has_no_winning_strategy_and_the_naive_dispatcher_breaks_it() {
 
 #[test]
 fn strategy_executive_rejects_what_the_plan_does_not_allow() {
-    let c = strategy("[1, 3]", 1);
+    let c = strategy((1, 3), 1);
     let k = c.ticks_per_unit();
     let drilling = c
         .plan()
@@ -632,6 +602,16 @@ fn strategy_executive_rejects_what_the_plan_does_not_allow() {
     assert!(r.rule.contains("too late"), "{r}");
     e.observe(at(s, 7)).unwrap();
     assert!(e.observe(at(s, 7)).unwrap_err().rule.contains("twice"));
+    // Not reacting in time breaks the plan: the game's monitor fires, the deadline is named.
+    let mut slow = Executive::new(&c);
+    let s2 = started(&mut slow);
+    slow.observe(at(s2, 7)).unwrap();
+    let r = slow.step((s2 + 11) * k).unwrap_err();
+    assert!(
+        r.rule.contains("deadline of") && r.rule.contains("in [1, 3]"),
+        "{r}"
+    );
+    assert_eq!(r.bound, format!("{}", s2 + 10));
     // The strategy reacts: sending starts 1 to 3 units after the drilling ended.
     let sending = c.plan().tokens().find(|t| t.value == "Sending").unwrap();
     let mut t = e.now();
@@ -671,7 +651,7 @@ mod executive_properties {
                     windows: 1,
                     flex: 10,
                 }),
-                strategy("[1, 3]", 2),
+                strategy((1, 3), 2),
             ]
         })
     }

@@ -144,6 +144,34 @@ impl<'a> Executive<'a> {
         real(self.c, tick)
     }
 
+    /// A requirement `from -> to` in `[lo, hi]` whose `to` has not happened although `from`
+    /// has and `hi` has passed.
+    fn missed_deadline(&self, now: i64) -> Option<Rejection> {
+        let k = self.c.ticks_per_unit();
+        let s = self.schedule();
+        self.c.plan().network.requirements.iter().find_map(|r| {
+            let (from, to) = (TimePointId(r.from.0), TimePointId(r.to.0));
+            let tf = (*s.get(from.index())?)? - self.c.observation_delay(from);
+            if s.get(to.index())?.is_some() {
+                return None;
+            }
+            let deadline = tf
+                .checked_add(r.bounds.hi.finite()?.checked_mul(k)?)?
+                .checked_add(self.c.observation_delay(to))?;
+            (now > deadline).then(|| {
+                let rule = format!(
+                    "deadline of {} missed: requirement {} -> {} in [{}, {}]",
+                    self.c.point_name(to),
+                    self.c.point_name(from),
+                    self.c.point_name(to),
+                    r.bounds.lo,
+                    r.bounds.hi
+                );
+                self.reject(None, rule, units(self.real(deadline), k), now)
+            })
+        })
+    }
+
     /// Records an observation in plan units.
     pub fn observe(&mut self, obs: Observation) -> Result<(), Rejection> {
         let token = self.c.plan().token(obs.token).ok_or_else(|| Rejection {
@@ -317,11 +345,21 @@ impl<'a> Executive<'a> {
         if let Engine::Game(g) = &mut self.engine {
             let game = self.c.game.as_deref().expect("game engine has its game");
             let mut points = Vec::new();
-            let next = g.decide(game, now, &mut points).map_err(|f| {
-                let (GameFault::Broken(m) | GameFault::Lost(m)) = f;
-                m
-            });
-            let next = next.map_err(|m| self.reject(None, m, "-".into(), now))?;
+            let next = match g.decide(game, now, &mut points) {
+                Ok(n) => n,
+                Err(GameFault::Broken(m)) => {
+                    // The game's monitor fired: name the plan constraint when it is a deadline.
+                    return Err(self.missed_deadline(now).unwrap_or_else(|| {
+                        self.reject(
+                            None,
+                            format!("plan constraint broken: {m}"),
+                            "-".into(),
+                            now,
+                        )
+                    }));
+                }
+                Err(GameFault::Lost(m)) => return Err(self.reject(None, m, "-".into(), now)),
+            };
             let commands: Vec<Command> = points
                 .into_iter()
                 .filter_map(|x| command(self.c, x, now))

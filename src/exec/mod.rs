@@ -602,3 +602,64 @@ pub fn rover_plan(params: crate::rover::RoverParams) -> Result<Plan, String> {
         _ => Err(format!("{}: no DC plan", inst.name)),
     }
 }
+
+/// A small plan whose timed game solves in milliseconds (for tests, benches and examples of
+/// the strategy controller): a drill (uncontrollable drilling, 5–10) and a radio sending
+/// `sends` times (uncontrollable, 2–4 each), each sending starting `after = [lo, hi]` after the
+/// end of a drilling. `[0, 0]` asks for a reaction at the very instant of an observation: not
+/// dynamically controllable. The first plan found when `any_plan`, else the first DC one.
+pub fn drill_radio_plan(
+    after: (i64, i64),
+    sends: usize,
+    any_plan: bool,
+) -> Result<(domain_lang::model::Domain, Plan), String> {
+    let (lo, hi) = after;
+    let domain = format!(
+        "DOMAIN DRILL_RADIO {{
+  TEMPORAL_MODULE temporal_module = [0, 200], 200;
+  COMP_TYPE SingletonStateVariable DrillType (Idle(), Drilling()) {{
+    VALUE Idle() [1, +INF] MEETS {{ Drilling(); }}
+    VALUE <u> Drilling() [5, 10] MEETS {{ Idle(); }}
+  }}
+  COMP_TYPE SingletonStateVariable RadioType (Quiet(), Sending()) {{
+    VALUE Quiet() [1, +INF] MEETS {{ Sending(); }}
+    VALUE <u> Sending() [2, 4] MEETS {{ Quiet(); }}
+  }}
+  COMPONENT Drill {{FLEXIBLE drill(primitive)}} : DrillType;
+  COMPONENT Radio {{FLEXIBLE radio(primitive)}} : RadioType;
+  SYNCHRONIZE Radio.radio {{
+    VALUE Sending() {{
+      cd0 Drill.drill.Drilling();
+      AFTER [{lo}, {hi}] cd0;
+    }}
+  }}
+}}"
+    );
+    let mut problem = String::from(
+        "PROBLEM DRILL_RADIO_1 (DOMAIN DRILL_RADIO) {
+  d0 <fact> Drill.drill.Idle() AT [0, 0] [1, +INF] [1, +INF];
+  r0 <fact> Radio.radio.Quiet() AT [0, 0] [1, +INF] [1, +INF];
+",
+    );
+    for i in 0..sends {
+        problem.push_str(&format!(
+            "  g{i} <goal> Radio.radio.Sending() AT [0, +INF] [1, +INF] [1, +INF];\n"
+        ));
+        if i > 0 {
+            problem.push_str(&format!("  g{} BEFORE [0, +INF] g{i};\n", i - 1));
+        }
+    }
+    problem.push('}');
+    let a = domain_lang::lower::analyze(&domain, Some(&problem));
+    let (Some(d), Some(p)) = (a.domain, a.problem) else {
+        return Err("the drill/radio instance does not analyse".into());
+    };
+    let opts = planner::search::Options {
+        allow_non_dc: any_plan,
+        ..Default::default()
+    };
+    match planner::search::plan(&d, &p, &opts).map_err(|e| e.to_string())? {
+        planner::search::Outcome::Found { plan, .. } => Ok((d, *plan)),
+        _ => Err(format!("drill/radio {after:?} x{sends}: no plan")),
+    }
+}

@@ -457,8 +457,8 @@ impl GameRun {
         Ok(true)
     }
 
-    /// The plan points a move executes.
-    fn executed<'g>(g: &'g Game, t: &Transition) -> impl Iterator<Item = (u32, bool)> + 'g {
+    /// The plan points a move executes, and whether by a requirement-breaking copy.
+    fn executed(g: &Game, t: &Transition) -> Vec<(u32, bool)> {
         t.parts
             .iter()
             .filter_map(|&(p, e)| match g.roles[p.index()][e.index()] {
@@ -466,8 +466,7 @@ impl GameRun {
                 Some(Role::Violate(x)) => Some((x, true)),
                 _ => None,
             })
-            .collect::<Vec<_>>()
-            .into_iter()
+            .collect()
     }
 
     /// A broken plan constraint: the Observer in `Error`, or one of its unsynchronised
@@ -509,7 +508,7 @@ impl GameRun {
         let mine: Vec<Transition> = self
             .moves
             .iter()
-            .filter(|t| Self::executed(g, t).any(|(x, _)| x == p.0))
+            .filter(|t| Self::executed(g, t).iter().any(|&(x, _)| x == p.0))
             .cloned()
             .collect();
         let mut nominal = None;
@@ -518,7 +517,7 @@ impl GameRun {
             if !probe.fire(g, t).map_err(GameFault::Lost)? {
                 continue;
             }
-            let violating = Self::executed(g, t).any(|(_, v)| v)
+            let violating = Self::executed(g, t).iter().any(|&(_, v)| v)
                 || g.bad_var.is_some_and(|b| probe.state.vars[b] == 1);
             if violating {
                 return Err(GameFault::Broken(format!(
