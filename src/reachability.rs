@@ -235,3 +235,64 @@ pub fn render_json(r: &Reachability) -> serde_json::Value {
         "unreachable": r.unreachable(),
     })
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn run(ddl: &str, pdl: &str) -> Reachability {
+        let (d, p) = domain_lang::lower::load(ddl, Some(pdl)).unwrap();
+        reachability(&d, p.as_ref()).unwrap()
+    }
+
+    fn verdicts(r: &Reachability) -> Vec<(String, Option<bool>)> {
+        r.timelines[0]
+            .values
+            .iter()
+            .map(|v| (v.value.clone(), v.reachable))
+            .collect()
+    }
+
+    const DOMAIN: &str = "DOMAIN D { TEMPORAL_MODULE t = [0, 30], 30;
+        COMP_TYPE SingletonStateVariable T (A(), B(), C(), Z()) {
+            VALUE A() [10, 10] MEETS { B(); }
+            VALUE B() [10, +INF] MEETS { C(); }
+            VALUE C() [1, +INF] MEETS { A(); }
+            VALUE Z() [1, +INF] MEETS { A(); } }
+        COMPONENT K { FLEXIBLE tl() } : T; }";
+
+    const FACT: &str = "PROBLEM P (DOMAIN D) { f <fact> K.tl.A() AT [0, 0] [10, 10] [10, 10]; }";
+
+    #[test]
+    fn successions_and_durations_decide_reachability() {
+        // From A: B at 10, C at 20; Z has no predecessor.
+        let r = run(DOMAIN, FACT);
+        assert_eq!(r.horizon, 30);
+        assert_eq!(r.timelines[0].initial, vec!["A"]);
+        let v = verdicts(&r);
+        assert_eq!(v[0], ("A".into(), Some(true)));
+        assert_eq!(v[1], ("B".into(), Some(true)));
+        assert_eq!(v[2], ("C".into(), Some(true)));
+        assert_eq!(v[3], ("Z".into(), Some(false)));
+        assert_eq!(r.unreachable(), vec!["K.tl.Z"]);
+        let text = render_text(&r);
+        assert!(text.contains("UNREACHABLE"), "{text}");
+        assert_eq!(render_json(&r)["unreachable"][0], "K.tl.Z");
+    }
+
+    #[test]
+    fn the_horizon_bounds_the_search() {
+        // C needs 20 time units: out of reach within a horizon of 15.
+        let short = DOMAIN.replace("[0, 30], 30", "[0, 15], 15");
+        let v = verdicts(&run(&short, FACT));
+        assert_eq!(v[1], ("B".into(), Some(true)));
+        assert_eq!(v[2], ("C".into(), Some(false)));
+    }
+
+    #[test]
+    fn no_initial_fact_means_any_first_value() {
+        let r = run(DOMAIN, "PROBLEM P (DOMAIN D) { }");
+        assert!(r.timelines[0].initial.is_empty());
+        assert!(verdicts(&r).iter().all(|(_, v)| *v == Some(true)));
+    }
+}

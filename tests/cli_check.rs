@@ -242,3 +242,75 @@ fn help_shows_an_example() {
         "{out}"
     );
 }
+
+/// `keen check --reachability` on a rover instance: every value of the base and the camera is
+/// reachable from the initial facts, in text and JSON.
+#[test]
+fn rover_values_are_reachable() {
+    let dir = root().join("problems/rover/p1-w1-f10");
+    let (d, p) = (dir.join("rover.ddl"), dir.join("rover.pdl"));
+    let args = [
+        "check",
+        "--reachability",
+        "--domain",
+        d.to_str().unwrap(),
+        "--problem",
+        p.to_str().unwrap(),
+    ];
+    let o = keen(&args);
+    let out = stdout(&o);
+    assert_eq!(o.status.code(), Some(0), "{out}");
+    assert!(out.contains("RobotBase.robot_base (initially At"), "{out}");
+    assert!(out.contains("valid: 0 error(s)"), "{out}");
+    let mut json = args.to_vec();
+    json.extend(["--format", "json"]);
+    let o = keen(&json);
+    let j: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let tls = j["reachability"]["timelines"].as_array().unwrap();
+    let base = tls
+        .iter()
+        .find(|t| t["timeline"] == "RobotBase.robot_base")
+        .unwrap();
+    for v in base["values"].as_array().unwrap() {
+        assert_eq!(v["reachable"], true, "{v}");
+    }
+    let cam = tls
+        .iter()
+        .find(|t| t["timeline"] == "Camera.camera")
+        .unwrap();
+    assert!(cam["values"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .all(|v| v["reachable"] == true));
+}
+
+/// `keen check --reachability --format json` on every corpus problem: a verdict for every
+/// value of every timeline (no search limit hit), the unreachable ones listed consistently.
+#[test]
+fn corpus_reachability_decides_every_value() {
+    let Some(dir) = corpus_dir() else { return };
+    for (d, p) in pairs(&dir) {
+        let o = keen(&[
+            "check",
+            "--reachability",
+            "--format",
+            "json",
+            "--domain",
+            d.to_str().unwrap(),
+            "--problem",
+            p.to_str().unwrap(),
+        ]);
+        assert_eq!(o.status.code(), Some(0), "{}", p.display());
+        let j: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+        let r = &j["reachability"];
+        let mut unreachable = 0;
+        for t in r["timelines"].as_array().unwrap() {
+            for v in t["values"].as_array().unwrap() {
+                assert!(v["reachable"].is_boolean(), "{}: {t}", p.display());
+                unreachable += usize::from(v["reachable"] == false);
+            }
+        }
+        assert_eq!(r["unreachable"].as_array().unwrap().len(), unreachable);
+    }
+}

@@ -3,7 +3,7 @@
 
 use std::path::PathBuf;
 
-use keen::encode::{export, ExportFormat, GameNet, Semantics};
+use keen::encode::{export, EncodeOptions, ExportFormat, GameNet, Semantics};
 use planner::search::{plan, Options, Outcome};
 
 fn rover_plan(name: &str) -> (planner::plan::Plan, domain_lang::model::Domain) {
@@ -69,4 +69,27 @@ fn model_size_is_flexibility_independent() {
         })
         .collect();
     assert_eq!(sizes[0], sizes[1]);
+}
+
+#[test]
+fn reductions_shrink_the_rover_model() {
+    let (plan, domain) = rover_plan("p1-w1-f10");
+    let g = GameNet::from_plan(&plan, &domain, Semantics::Standard).unwrap();
+    let plain = g.to_model_with(&EncodeOptions::plain()).unwrap();
+    let reduced = g.to_model().unwrap();
+    // The plain encoding: an own clock for every activation read by a watch; the reduced one
+    // only `t` and the five lane clocks.
+    assert!(
+        plain.size.clocks > reduced.size.clocks,
+        "{:?} {:?}",
+        plain.size,
+        reduced.size
+    );
+    assert_eq!(reduced.size.clocks, 6);
+    let watches = |m: &keen::encode::Model| m.xta.matches("OK -u-> Error { guard ex_").count();
+    assert!(watches(&reduced) < watches(&plain));
+    for m in [&plain, &reduced] {
+        let sys = tga::xta::parse(&m.xta, "model.xta").unwrap();
+        tga::model::Network::compile(&sys).unwrap();
+    }
 }

@@ -123,3 +123,67 @@ fn semantics_differ_on_reaction_at_the_same_instant() {
         assert_eq!((r.native, r.game), (true, Verdict::Winning), "{sem:?}");
     }
 }
+
+/// Each reduction of the encoding alone, and all of them, give the plain encoding's verdict,
+/// which is the native one (random and plan-shaped STNUs, both semantics).
+#[test]
+fn every_reduction_keeps_the_verdict() {
+    use keen::encode::{EncodeOptions, GameNet};
+    let plain = EncodeOptions::plain();
+    let variants = [
+        plain,
+        EncodeOptions {
+            implied_guards: true,
+            ..plain
+        },
+        EncodeOptions {
+            drop_redundant: true,
+            ..plain
+        },
+        EncodeOptions {
+            clock_reduction: true,
+            ..plain
+        },
+        EncodeOptions::default(),
+    ];
+    let mut rng = ChaCha8Rng::seed_from_u64(23);
+    let mut games = 0;
+    for i in 0..400 {
+        let net = if i % 2 == 0 {
+            let n = rng.gen_range(2..=5);
+            let k = rng.gen_range(0..=2);
+            let m = rng.gen_range(1..=5);
+            random_stnu(&mut rng, n, k, m, 6)
+        } else {
+            let n = rng.gen_range(4..=6);
+            plan_stnu(&mut rng, n, 1)
+        };
+        let zero_lower = net.contingents().iter().any(|c| c.lower == 0);
+        for sem in [Semantics::Standard, Semantics::InstantaneousReaction] {
+            if zero_lower && sem == Semantics::InstantaneousReaction {
+                continue;
+            }
+            let native = is_dc(&net, Algorithm::Rul, sem).unwrap();
+            for v in &variants {
+                let model = GameNet::from_stnu(&net, sem)
+                    .unwrap()
+                    .to_model_with(v)
+                    .unwrap();
+                let verdict = keen::vv::solve_model(&model, &opts()).unwrap();
+                games += 1;
+                assert_eq!(
+                    verdict,
+                    if native {
+                        Verdict::Winning
+                    } else {
+                        Verdict::Losing
+                    },
+                    "#{i} {sem:?} {v:?}:\n{}\n{}",
+                    text(&net),
+                    model.xta
+                );
+            }
+        }
+    }
+    assert!(games >= 3000, "{games} games");
+}
