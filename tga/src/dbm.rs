@@ -191,8 +191,15 @@ impl Dbm {
 
     /// True when the two zones share a point (neither is modified).
     pub fn intersects(&self, other: &Dbm) -> bool {
-        let mut d = self.clone();
-        d.intersect(other)
+        assert_eq!(self.dim, other.dim, "dimension mismatch");
+        if self.is_empty() || other.is_empty() {
+            return false;
+        }
+        // Both canonical: the intersection is empty iff some two-edge cycle `i → j → i`
+        // mixing the two matrices is negative (the closure of the pointwise minimum would
+        // otherwise find no negative cycle).
+        let n = self.dim;
+        (0..n).all(|i| (0..n).all(|j| self.m[i * n + j].add(other.m[j * n + i]) >= Bound::LE_ZERO))
     }
 
     /// Zone inclusion `self ⊆ other` (an empty zone is included in everything).
@@ -659,6 +666,32 @@ mod tests {
             let inside = pieces.iter().filter(|z| z.contains_scaled(&pt, 4)).count();
             let expect = a.contains_scaled(&pt, 4) && !c.contains_scaled(&pt, 4);
             assert_eq!(inside, usize::from(expect), "point {p}/4");
+        }
+    }
+
+    fn random_zone(dim: usize, cs: &[(usize, usize, i64, bool)]) -> Dbm {
+        let mut z = Dbm::universe(dim);
+        for &(i, j, c, strict) in cs {
+            let (i, j) = (i % dim, j % dim);
+            if i != j {
+                z.constrain(i, j, b(c, strict));
+            }
+        }
+        z
+    }
+
+    proptest::proptest! {
+        /// The two-cycle test of `intersects` agrees with computing the intersection.
+        #[test]
+        fn intersects_agrees_with_intersect(
+            dim in 2usize..6,
+            a in proptest::collection::vec((0usize..6, 0usize..6, -4i64..6, proptest::bool::ANY), 0..8),
+            c in proptest::collection::vec((0usize..6, 0usize..6, -4i64..6, proptest::bool::ANY), 0..8),
+        ) {
+            let (za, zc) = (random_zone(dim, &a), random_zone(dim, &c));
+            let mut meet = za.clone();
+            let nonempty = !za.is_empty() && meet.intersect(&zc);
+            proptest::prop_assert_eq!(za.intersects(&zc), nonempty);
         }
     }
 }

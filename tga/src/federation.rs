@@ -153,6 +153,25 @@ impl Federation {
         })
     }
 
+    /// Zone inclusion `z ⊆ self`, exact: one zone covers `z`, or subtracting the zones that
+    /// meet it leaves nothing.
+    pub fn contains_dbm(&self, z: &Dbm) -> bool {
+        if z.is_empty() || self.zones.iter().any(|y| z.is_subset_of(y)) {
+            return true;
+        }
+        let mut rest = vec![z.clone()];
+        for y in &self.zones {
+            if !y.intersects(z) {
+                continue;
+            }
+            rest = rest.iter().flat_map(|p| p.subtract(y)).collect();
+            if rest.is_empty() {
+                return true;
+            }
+        }
+        false
+    }
+
     /// Set equality by double inclusion.
     pub fn set_eq(&self, other: &Federation) -> bool {
         self.is_subset_of(other) && other.is_subset_of(self)

@@ -22,11 +22,22 @@
 //! fractional instant (found by this very test at seed 2450 with integer time), which is why
 //! the oracle is restricted to one clock. Games with two clocks are checked by replaying the
 //! strategies instead (`two_clock_strategies_win_every_replay`).
+//!
+//! The solver's [`Exploration`] choices (hull or exact zone covers, `Extra⁺_LU` or `Extra_M`)
+//! change which valuations are explored, never the verdict: every combination is compared with
+//! the oracle on one clock, and with each other on two clocks and on plan-shaped games
+//! (`explorations_agree`).
+
+#[path = "game_support/mod.rs"]
+mod game_support;
 
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use std::collections::HashMap;
-use tga::game::{check_all_plays, play, solve, RandomEnvironment, SolveOptions, Verdict};
+use tga::game::{
+    check_all_plays, play, solve, solve_with, Cover, Exploration, Extrapolation, RandomEnvironment,
+    SolveOptions, Verdict,
+};
 use tga::model::{ClockConstraint, DiscreteState, Network};
 
 struct Gen {
@@ -219,6 +230,87 @@ fn at(net: &Network, s: &DiscreteState, loc: &str) -> bool {
     p.locations[s.locs[0].index()].name == loc
 }
 
+/// Every exploration, the default first.
+const EXPLORATIONS: [Exploration; 4] = [
+    Exploration {
+        cover: Cover::Hull,
+        extrapolation: Extrapolation::Lu,
+    },
+    Exploration {
+        cover: Cover::Hull,
+        extrapolation: Extrapolation::MaxBounds,
+    },
+    Exploration {
+        cover: Cover::Zones,
+        extrapolation: Extrapolation::Lu,
+    },
+    Exploration {
+        cover: Cover::Zones,
+        extrapolation: Extrapolation::MaxBounds,
+    },
+];
+
+/// Two clocks (reachability, until, safety) and plan-shaped games: every exploration gives the
+/// same verdict, and every strategy survives the adversarial replay.
+#[test]
+fn explorations_agree() {
+    let mut counts = [0usize; 2];
+    let check = |src: &str, query: &str, what: &str, counts: &mut [usize; 2]| {
+        let net = Network::compile(&tga::xta::parse(src, "random.xta").unwrap()).unwrap();
+        let q = tga::query::parse_query(query, "q").unwrap();
+        let verdicts: Vec<Verdict> = EXPLORATIONS
+            .iter()
+            .enumerate()
+            .map(|(k, e)| {
+                let game = solve_with(&net, &q, &SolveOptions::default(), *e).unwrap();
+                // Safety plays never end: replay those of the default exploration only, shorter.
+                let (depth, states) = if !query.contains("A[]") {
+                    (30, 3000)
+                } else if k == 0 {
+                    (12, 300)
+                } else {
+                    (0, 0)
+                };
+                if let Some(s) = game.strategy().filter(|_| depth > 0) {
+                    if let Err(lost) = check_all_plays(&game, &s, depth, states).unwrap() {
+                        panic!("{what} {e:?}: strategy lost: {lost:?}\n{src}");
+                    }
+                }
+                game.verdict()
+            })
+            .collect();
+        assert!(
+            verdicts
+                .iter()
+                .all(|v| *v == verdicts[0] && *v != Verdict::Unknown),
+            "{what}, {query}: {verdicts:?}\n{src}"
+        );
+        counts[usize::from(verdicts[0] == Verdict::Winning)] += 1;
+    };
+    for seed in 0..400 {
+        let g = random_game(seed, true);
+        for query in [
+            "control: A<> P0.goal",
+            "control: A[ !P0.bad U P0.goal ]",
+            "control: A[] !P0.bad",
+        ] {
+            if query.contains("bad") && !g.src.contains("bad") {
+                continue;
+            }
+            check(&g.src, query, &format!("seed {seed}"), &mut counts);
+        }
+    }
+    for seed in 0..6 {
+        let (src, opt) = game_support::plan_game(3, 2, seed);
+        let goal = game_support::plan_goal(3);
+        for bound in [opt - 1, opt] {
+            let query = format!("control: A<> {goal} && T <= {bound}");
+            check(&src, &query, &format!("plan seed {seed}"), &mut counts);
+        }
+    }
+    assert!(counts[0] > 50 && counts[1] > 50, "{counts:?}");
+}
+
 #[test]
 fn symbolic_solver_agrees_with_discrete_oracle() {
     let mut counts = [0usize; 2];
@@ -238,6 +330,11 @@ fn symbolic_solver_agrees_with_discrete_oracle() {
             let expected = oracle(&net, &|s| !keep || !at(&net, s, "bad"), &|s| {
                 at(&net, s, "goal")
             });
+            for e in &EXPLORATIONS[1..] {
+                let other = solve_with(&net, &q, &SolveOptions::default(), *e).unwrap();
+                let got = other.verdict() == Verdict::Winning;
+                assert_eq!(got, expected, "seed {seed}, {query}, {e:?}:\n{}", g.src);
+            }
             let got = game.verdict() == Verdict::Winning;
             assert_eq!(got, expected, "seed {seed}, {query}:\n{}", g.src);
             counts[usize::from(got)] += 1;

@@ -1,6 +1,7 @@
 //! The game graph explored forward: discrete states with their moves, and symbolic states
 //! `(q, Z)` with `Z` delay-closed within the invariant and max-bounds extrapolated.
 
+use super::solver::{Cover, Exploration, Extrapolation};
 use super::GameError;
 use crate::bound::Bound;
 use crate::dbm::Dbm;
@@ -34,15 +35,22 @@ pub(crate) struct DiscreteInfo {
     /// Goal valuations (`ψ`), and the valuations to avoid (`¬φ ∧ ¬ψ`, or `¬φ` for safety).
     pub goal: Federation,
     pub avoid: Federation,
+    /// `goal ∪ avoid`: valuations whose value is known at discovery (goal: won, avoid: lost
+    /// under reachability, lost under safety), whatever the moves.
+    settled: Federation,
     /// Clocks whose value cannot matter before they are reset again (freed in zones).
     pub inactive: Vec<usize>,
 }
 
-/// A symbolic move: transition `transition` of the source's discrete state into `target`.
+/// A symbolic move: transition `transition` of the source's discrete state into the discrete
+/// state `target`, landing in `image` (delay-closed, extrapolated). The image is covered by the
+/// zones of the symbolic states explored at `target`, so the target's per-discrete value is
+/// exact on it once they are solved.
 pub(crate) struct Move {
     pub transition: usize,
     pub controllable: bool,
-    pub target: StateId,
+    pub target: DiscreteId,
+    pub image: Dbm,
     /// Clock assignments `(clock, value)` in order.
     pub assigns: SmallVec<[(usize, i64); 4]>,
 }
@@ -53,8 +61,9 @@ pub(crate) struct SymState {
     /// Filled when the state is explored.
     pub moves: Vec<Move>,
     pub explored: bool,
-    /// States with a move into this one.
-    pub preds: Vec<StateId>,
+    /// A later state of the same discrete state has a zone containing this one's: this one
+    /// needs neither exploring nor re-evaluating.
+    pub superseded: bool,
 }
 
 /// The objective as per-valuation sets: `goal` (`ψ`, empty for safety) and `keep` (`φ`).
@@ -70,7 +79,10 @@ pub(crate) struct Arena<'n> {
     pub objective: Objective,
     /// Extra conjunct on the goal (time-optimal: the global time clock's bound).
     pub goal_extra: Option<Dbm>,
+    exploration: Exploration,
     max_bounds: Vec<i64>,
+    lower_bounds: Vec<i64>,
+    upper_bounds: Vec<i64>,
     /// `active[p][l][x]`: process `p` may read clock `x` from location `l` before resetting it.
     active: Vec<Vec<Vec<bool>>>,
     /// Clocks the objective reads (always active).
@@ -78,8 +90,14 @@ pub(crate) struct Arena<'n> {
     pub discretes: Vec<DiscreteInfo>,
     discrete_index: HashMap<DiscreteState, DiscreteId>,
     pub states: Vec<SymState>,
-    /// Symbolic states per discrete state, for inclusion checks.
-    by_discrete: Vec<Vec<StateId>>,
+    /// Symbolic states per discrete state.
+    pub by_discrete: Vec<Vec<StateId>>,
+    /// Per discrete state: the union of its symbolic states' zones. A new zone inside it adds
+    /// no state: every valuation of it is already explored.
+    covered: Vec<Federation>,
+    /// Per discrete state: the symbolic states with a move into it (re-evaluated when its
+    /// value grows).
+    pub deps: Vec<Vec<StateId>>,
 }
 
 fn constraint_bound(c: &ClockConstraint) -> Result<Bound, GameError> {
@@ -126,6 +144,7 @@ impl<'n> Arena<'n> {
         extra_clocks: usize,
         extra_max: i64,
         goal_extra: Option<Dbm>,
+        exploration: Exploration,
     ) -> Result<Arena<'n>, GameError> {
         let mut bounds = net.clock_bounds().clone();
         if bounds.has_diagonals {
@@ -154,18 +173,30 @@ impl<'n> Arena<'n> {
         let mut max_bounds: Vec<i64> = bounds.max().iter().map(|m| m.unwrap_or(-1)).collect();
         max_bounds.resize(net.dim(), -1);
         max_bounds.extend(std::iter::repeat(extra_max).take(extra_clocks));
+        let side = |v: &[Option<i64>]| -> Vec<i64> {
+            let mut out: Vec<i64> = v.iter().map(|m| m.unwrap_or(-1)).collect();
+            out.resize(net.dim(), -1);
+            out.extend(std::iter::repeat(extra_max).take(extra_clocks));
+            out
+        };
+        let (lower_bounds, upper_bounds) = (side(&bounds.lower), side(&bounds.upper));
         Ok(Arena {
             net,
             dim: net.dim() + extra_clocks,
             objective,
             goal_extra,
+            exploration,
             max_bounds,
+            lower_bounds,
+            upper_bounds,
             active: active_clocks(net),
             objective_clocks,
             discretes: Vec::new(),
             discrete_index: HashMap::new(),
             states: Vec::new(),
             by_discrete: Vec::new(),
+            covered: Vec::new(),
+            deps: Vec::new(),
         })
     }
 
@@ -223,6 +254,8 @@ impl<'n> Arena<'n> {
                     && (0..net.processes.len()).all(|p| !self.active[p][s.locs[p].index()][x])
             })
             .collect();
+        let mut settled = goal.clone();
+        settled.union_with(&avoid);
         let id = DiscreteId(self.discretes.len() as u32);
         self.discretes.push(DiscreteInfo {
             state: s.clone(),
@@ -233,11 +266,14 @@ impl<'n> Arena<'n> {
             delay,
             upper_bounds,
             goal,
+            settled,
             avoid,
             inactive,
         });
         self.discrete_index.insert(s, id);
         self.by_discrete.push(Vec::new());
+        self.covered.push(Federation::empty(self.dim));
+        self.deps.push(Vec::new());
         Ok(id)
     }
 
@@ -273,8 +309,16 @@ impl<'n> Arena<'n> {
         )
     }
 
-    /// Delay closure within the invariant, extrapolation, and interning.
-    fn intern(&mut self, d: DiscreteId, mut z: Dbm) -> Option<(StateId, bool)> {
+    fn extrapolate(&self, z: &mut Dbm) {
+        match self.exploration.extrapolation {
+            Extrapolation::Lu => z.extrapolate_lu(&self.lower_bounds, &self.upper_bounds),
+            Extrapolation::MaxBounds => z.extrapolate_max_bounds(&self.max_bounds),
+        }
+    }
+
+    /// Delay closure within the invariant, extrapolation, and interning: returns the closed
+    /// zone and the new symbolic state, if the zone was not covered by explored ones.
+    fn intern(&mut self, d: DiscreteId, mut z: Dbm) -> Option<(Dbm, Option<StateId>)> {
         let info = &self.discretes[d.0 as usize];
         for &x in &info.inactive {
             z.free(x);
@@ -286,29 +330,46 @@ impl<'n> Arena<'n> {
             z.up();
             z.intersect(&info.invariant);
         }
-        z.extrapolate_max_bounds(&self.max_bounds);
+        self.extrapolate(&mut z);
         // Extrapolation only relaxes bounds above the maximal constants, which include the
         // invariant's, so intersecting again keeps the zone inside the invariant.
         z.intersect(&info.invariant);
-        // Inclusion: a zone inside an existing state's zone is that state. Its value restricted
-        // to the smaller zone is the smaller state's value (both are exact on the valuations
-        // they contain), so moves may lead into the larger state instead.
-        if let Some(&s) = self.by_discrete[d.0 as usize]
-            .iter()
-            .find(|&&s| z.is_subset_of(&self.states[s.0 as usize].zone))
-        {
-            return Some((s, false));
+        // Inclusion: values are per discrete state and exact on every valuation of every
+        // explored zone, so a zone inside their union needs no state of its own.
+        if self.covered[d.0 as usize].contains_dbm(&z) {
+            return Some((z, None));
         }
         let id = StateId(self.states.len() as u32);
+        let mut zone = z.clone();
+        if self.exploration.cover == Cover::Hull {
+            if let Some(h) = self.covered[d.0 as usize].zones().first() {
+                // The hull of delay-closed zones within the invariant, closed again (it only
+                // grows; the result is convex and inside the invariant).
+                zone = zone.hull(h);
+                let info = &self.discretes[d.0 as usize];
+                if info.delay {
+                    zone.up();
+                    zone.intersect(&info.invariant);
+                }
+                self.extrapolate(&mut zone);
+                zone.intersect(&self.discretes[d.0 as usize].invariant);
+            }
+            self.covered[d.0 as usize] = Federation::from_dbm(zone.clone());
+            for &t in &self.by_discrete[d.0 as usize] {
+                self.states[t.0 as usize].superseded = true;
+            }
+        } else {
+            self.covered[d.0 as usize].add(z.clone());
+        }
         self.states.push(SymState {
             discrete: d,
-            zone: z,
+            zone,
             moves: Vec::new(),
             explored: false,
-            preds: Vec::new(),
+            superseded: false,
         });
         self.by_discrete[d.0 as usize].push(id);
-        Some((id, true))
+        Some((z, Some(id)))
     }
 
     /// The initial symbolic state (all clocks 0), or `None` if the initial invariant fails.
@@ -318,7 +379,7 @@ impl<'n> Arena<'n> {
             return Ok(None);
         }
         let d = self.discrete(s)?;
-        Ok(self.intern(d, Dbm::zero(self.dim)).map(|(id, _)| id))
+        Ok(self.intern(d, Dbm::zero(self.dim)).and_then(|(_, id)| id))
     }
 
     /// Computes the moves of `s`; returns the newly discovered states.
@@ -329,7 +390,13 @@ impl<'n> Arena<'n> {
         }
         let d = self.states[s.0 as usize].discrete;
         let zone = self.states[s.0 as usize].zone.clone();
-        let n_trans = self.discretes[d.0 as usize].transitions.len();
+        let mut n_trans = self.discretes[d.0 as usize].transitions.len();
+        // A zone of settled valuations (say the observer's error location) keeps its initial
+        // value whatever its moves lead to: its successors need not be explored. (The value
+        // of a goal point includes it; of an avoid point, `bad` excludes it.)
+        if self.discretes[d.0 as usize].settled.contains_dbm(&zone) {
+            n_trans = 0;
+        }
         let mut moves = Vec::new();
         for k in 0..n_trans {
             let info = &self.discretes[d.0 as usize];
@@ -348,20 +415,19 @@ impl<'n> Arena<'n> {
                 z.assign(x, c)?;
             }
             let nd = self.discrete(next)?;
-            let Some((target, new)) = self.intern(nd, z) else {
+            let Some((image, new)) = self.intern(nd, z) else {
                 continue;
             };
-            if new {
-                fresh.push(target);
-            }
-            let preds = &mut self.states[target.0 as usize].preds;
-            if preds.last() != Some(&s) {
-                preds.push(s);
+            fresh.extend(new);
+            let deps = &mut self.deps[nd.0 as usize];
+            if deps.last() != Some(&s) {
+                deps.push(s);
             }
             moves.push(Move {
                 transition: k,
                 controllable,
-                target,
+                target: nd,
+                image,
                 assigns,
             });
         }

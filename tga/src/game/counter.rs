@@ -9,14 +9,12 @@
 //! exactly the fixpoint's reason for a state to be losing, so the tree is sound whenever the
 //! losing sets are exact (the solver ran to its fixpoint) or, for safety, under-approximated.
 
-use super::arena::DiscreteId;
 use super::sim::PlayOutcome;
 use super::sim::{fire, holds, instants, step_info, Concrete};
 use super::solver::{Game, Mode};
 use super::zone_text::{contains, frac};
 use super::GameError;
 use crate::dbm::Dbm;
-use crate::federation::Federation;
 use crate::model::ClockConstraint;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -44,29 +42,18 @@ pub struct CounterStrategy {
 
 struct Ctx<'g, 'n> {
     game: &'g Game<'n>,
-    losing_zones: HashMap<DiscreteId, Federation>,
 }
 
 impl<'g, 'n> Ctx<'g, 'n> {
     /// Whether a concrete state is losing for the controller.
     fn losing(&mut self, c: &Concrete) -> bool {
         let arena = &self.game.arena;
-        let dim = arena.dim;
         let Some(d) = arena.discretes.iter().position(|i| i.state == c.state) else {
             // Never reached by the exploration: only possible after a model error.
             return true;
         };
-        let d = DiscreteId(d as u32);
         let game = self.game;
-        let value = self.losing_zones.entry(d).or_insert_with(|| {
-            let mut f = Federation::empty(dim);
-            for (k, st) in arena.states.iter().enumerate() {
-                if st.discrete == d {
-                    f.union_with(&game.value[k]);
-                }
-            }
-            f
-        });
+        let value = &game.value[d];
         let inside = value.zones().iter().any(|z| contains(z, &c.clocks, c.den));
         match game.mode {
             Mode::Reach => !inside,
@@ -211,10 +198,7 @@ impl<'g, 'n> Ctx<'g, 'n> {
 impl CounterStrategy {
     pub(crate) fn from_game(game: &Game<'_>, max_depth: usize) -> CounterStrategy {
         let net = game.arena.net;
-        let mut ctx = Ctx {
-            game,
-            losing_zones: HashMap::new(),
-        };
+        let mut ctx = Ctx { game };
         let c = Concrete {
             state: net.initial_state(),
             clocks: vec![0; game.arena.dim],
@@ -257,10 +241,7 @@ pub fn play_counter(
     let net = game.arena.net;
     let dim = game.arena.dim;
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
-    let mut ctx = Ctx {
-        game,
-        losing_zones: HashMap::new(),
-    };
+    let mut ctx = Ctx { game };
     let objective = &game.arena.objective;
     let mut c = Concrete {
         state: net.initial_state(),

@@ -44,16 +44,25 @@
 //! # Algorithm
 //!
 //! [`solve`] is the symbolic on-the-fly algorithm of Cassez, David, Fleury, Larsen and Lime
-//! (CONCUR 2005): symbolic states `(q, Z)` (`Z` delay-closed within the invariant, max-bounds
-//! extrapolated) are explored forward; each keeps a winning federation `Win ⊆ Z` that only grows,
-//! re-evaluated whenever a successor's grows:
+//! (CONCUR 2005): symbolic states `(q, Z)` (`Z` delay-closed within the invariant, extrapolated)
+//! are explored forward breadth-first; winning is a property of concrete states, so the winning
+//! federation `Win[q]` is kept per *discrete* state and shared by its symbolic states. It only
+//! grows: a symbolic state is re-evaluated whenever the value of a discrete state it moves into
+//! grows (or that of its own, through a delay):
 //!
-//! `Win = Pred_t(Win ∪ ψ ∪ cPred ∪ Forced, (uPred ∪ ¬φ) − ψ) ∩ Z`
+//! `Win[q] ∪= Pred_t(Win[q] ∪ ψ ∪ cPred ∪ Forced, (uPred ∪ ¬φ) − ψ) ∩ Z`
 //!
-//! where `cPred` are the valuations with a controllable move into a successor's `Win`, `uPred`
-//! those with an uncontrollable move out of it, and `Forced` rule 5. An unexplored successor
-//! has only its goal valuations winning, so the result is sound at every moment, which allows
-//! stopping as soon as the initial state is winning.
+//! where `cPred` are the valuations of `Z` with a controllable move into the target's `Win`,
+//! `uPred` those with an uncontrollable move out of it (the move's image minus `Win`), and
+//! `Forced` rule 5. The moves are those of the valuations of `Z` themselves, so `Win[q]` holds
+//! only winning valuations whatever `Z` is: an unexplored successor has only its goal valuations
+//! winning, the result is sound at every moment, and the solver stops as soon as the initial
+//! valuation wins. At the fixpoint the explored zones, closed under moves and delays, contain
+//! every reachable valuation and `Win` is exact on them. This freedom in `Z` is what
+//! [`Exploration`] uses: by default one zone per discrete state, the convex hull of all zones
+//! reached there ([`Cover::Hull`]), with `Extra⁺_LU` extrapolation, so that the interleavings of
+//! concurrent resets do not multiply the states. Zones inside the goal or the avoid set keep
+//! their initial value and are not explored further.
 //!
 //! ```
 //! use tga::game::{solve, SolveOptions, Verdict};
@@ -96,7 +105,9 @@ pub use sim::{
     check_all_plays, play, EnvOption, Environment, PlayOutcome, RandomEnvironment,
     ScriptedEnvironment, ScriptedMove,
 };
-pub use solver::{solve, Game, GameStats, SolveOptions, Verdict};
+pub use solver::{
+    solve, solve_with, Cover, Exploration, Extrapolation, Game, GameStats, SolveOptions, Verdict,
+};
 pub use strategy::{Decision, Strategy, StrategyJson};
 
 use crate::model::{EvalError, ModelError};

@@ -9,7 +9,7 @@
 //! below without being attained (`< c`); both are represented exactly.
 
 use super::arena::{Arena, Objective};
-use super::solver::{Game, Mode, SolveOptions, Verdict};
+use super::solver::{Exploration, Game, Mode, SolveOptions, Verdict};
 use super::GameError;
 use crate::bound::Bound;
 use crate::dbm::Dbm;
@@ -104,7 +104,7 @@ fn solve_bounded<'n>(
         }
         None => (None, -1),
     };
-    let arena = Arena::new(net, obj, 1, max, extra)?;
+    let arena = Arena::new(net, obj, 1, max, extra, Exploration::default())?;
     Game::run(arena, Mode::Reach, opts)
 }
 

@@ -1,6 +1,6 @@
 //! The on-the-fly solver (Cassez, David, Fleury, Larsen, Lime, CONCUR 2005).
 
-use super::arena::{Arena, Objective, StateId};
+use super::arena::{Arena, DiscreteId, Objective, StateId};
 use super::counter::CounterStrategy;
 use super::strategy::{Action, Piece, Strategy};
 use super::GameError;
@@ -26,6 +26,43 @@ impl Default for SolveOptions {
             timeout: None,
         }
     }
+}
+
+/// How the explored valuations of one discrete state are kept as symbolic states.
+///
+/// Values are per discrete state and exact on every valuation of every explored zone (an
+/// explored zone's moves are computed from the zone itself), so any cover of the reachable
+/// valuations that is closed under the moves gives the right verdict: the choice only trades
+/// the number of symbolic states against the size of their zones.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Cover {
+    /// One zone per discrete state, the convex hull of every zone reached there (re-explored
+    /// when it grows). Interleavings of concurrent clock resets, which give many zones whose
+    /// union is not convex, then share one state.
+    #[default]
+    Hull,
+    /// Every reached zone not inside the union of the explored ones is a state of its own.
+    Zones,
+}
+
+/// The extrapolation applied to explored zones (it only enlarges them, so by the argument of
+/// [`Cover`] both are sound; it bounds the number of zones).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Extrapolation {
+    /// `Extra⁺_LU` (Behrmann, Bouyer, Larsen, Pelánek 2006): separate lower- and upper-bound
+    /// constants, the coarser.
+    #[default]
+    Lu,
+    /// Classic maximal bounds `Extra_M`.
+    MaxBounds,
+}
+
+/// How the game graph is explored (see [`Cover`] and [`Extrapolation`]); the default is the
+/// fastest on plan-shaped games, the others serve as independent checks.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Exploration {
+    pub cover: Cover,
+    pub extrapolation: Extrapolation,
 }
 
 /// The outcome for the initial state.
@@ -64,9 +101,11 @@ pub(crate) enum Mode {
 pub struct Game<'n> {
     pub(crate) arena: Arena<'n>,
     pub(crate) mode: Mode,
-    /// Per state: `Win` (reachability) or `Lose` (safety).
+    /// Per discrete state: `Win` (reachability) or `Lose` (safety). Winning is a property of
+    /// concrete states, so the symbolic states of one discrete state share it.
     pub(crate) value: Vec<Federation>,
-    /// Reachability: the strategy pieces in the order they were found, with their rank.
+    /// Reachability, per discrete state: the strategy pieces in the order they were found,
+    /// with their rank.
     pub(crate) pieces: Vec<Vec<Piece>>,
     pub(crate) verdict: Verdict,
     pub(crate) stats: GameStats,
@@ -110,8 +149,18 @@ fn compile_objective(net: &Network, q: &Query) -> Result<(Objective, Mode), Game
 /// Solves a `control:` query on `net` (the `control_t*` prefix is ignored here; see
 /// [`super::solve_time_optimal`]).
 pub fn solve<'n>(net: &'n Network, q: &Query, opts: &SolveOptions) -> Result<Game<'n>, GameError> {
+    solve_with(net, q, opts, Exploration::default())
+}
+
+/// [`solve`] with a chosen [`Exploration`].
+pub fn solve_with<'n>(
+    net: &'n Network,
+    q: &Query,
+    opts: &SolveOptions,
+    exploration: Exploration,
+) -> Result<Game<'n>, GameError> {
     let (objective, mode) = compile_objective(net, q)?;
-    let arena = Arena::new(net, objective, 0, 0, None)?;
+    let arena = Arena::new(net, objective, 0, 0, None, exploration)?;
     Game::run(arena, mode, opts)
 }
 
@@ -140,23 +189,22 @@ impl<'n> Game<'n> {
             return Ok(game);
         };
         game.discovered(s0);
+        let d0 = game.arena.state(s0).discrete;
         let mut explore: VecDeque<StateId> = VecDeque::from([s0]);
         // Re-evaluations go latest-discovered first: in breadth-first order that is roughly
         // from the goal backwards, so a state is mostly re-evaluated after its successors.
         let mut reeval: BinaryHeap<StateId> = BinaryHeap::new();
         let mut queued: Vec<bool> = vec![false; 1];
         let mut rank: u64 = 0;
-        let mut steps: u64 = 0;
         let mut draining = false;
         game.verdict = loop {
-            if game.decided(s0) {
+            if game.decided(d0) {
                 break match mode {
                     Mode::Reach => Verdict::Winning,
                     Mode::Safety => Verdict::Losing,
                 };
             }
-            steps += 1;
-            if steps % 64 == 0 && opts.timeout.is_some_and(|t| start.elapsed() > t) {
+            if opts.timeout.is_some_and(|t| start.elapsed() > t) {
                 break Verdict::Unknown;
             }
             // Back-propagation runs in rounds: when the exploration queue is empty, or when
@@ -167,9 +215,25 @@ impl<'n> Game<'n> {
             draining = propagate && !reeval.is_empty();
             if let Some(s) = if propagate { reeval.pop() } else { None } {
                 queued[s.0 as usize] = false;
+                if game.arena.state(s).superseded {
+                    continue;
+                }
                 game.stats.reevaluations += 1;
-                if game.reevaluate(s, &mut rank)? {
-                    for &p in &game.arena.state(s).preds {
+                if let Some(delta_down) = game.reevaluate(s, &mut rank)? {
+                    let d = game.arena.state(s).discrete.0 as usize;
+                    // The states moving into `d`, and the other states of `d` that can delay
+                    // into the new part (they see it through the shared value).
+                    // (Unexplored states are queued when explored: without their moves they
+                    // would seem safe.)
+                    let siblings = game.arena.by_discrete[d].iter().filter(|&&t| {
+                        t != s
+                            && game.arena.state(t).explored
+                            && delta_down
+                                .zones()
+                                .iter()
+                                .any(|z| z.intersects(&game.arena.state(t).zone))
+                    });
+                    for &p in game.arena.deps[d].iter().chain(siblings) {
                         if !queued[p.0 as usize] {
                             queued[p.0 as usize] = true;
                             reeval.push(p);
@@ -187,16 +251,20 @@ impl<'n> Game<'n> {
             if game.arena.states.len() > opts.max_states {
                 break Verdict::Unknown;
             }
+            if game.arena.state(s).superseded {
+                continue;
+            }
             game.stats.explored += 1;
             for t in game.arena.explore(s)? {
                 game.discovered(t);
+                game.stats.discrete_states = game.arena.discretes.len();
                 queued.push(false);
                 explore.push_back(t);
             }
             // Worth re-evaluating only when the state or a successor has a non-empty value
             // (otherwise the value stays empty).
             let st = game.arena.state(s);
-            let trivial = game.value[s.0 as usize].is_empty()
+            let trivial = game.value[st.discrete.0 as usize].is_empty()
                 && st
                     .moves
                     .iter()
@@ -213,39 +281,51 @@ impl<'n> Game<'n> {
         Ok(game)
     }
 
-    /// Initial value of a new state: its goal valuations (reachability) or its unsafe ones.
+    /// A new state adds its goal valuations (reachability) or its unsafe ones to the value of
+    /// its discrete state.
     fn discovered(&mut self, s: StateId) {
+        let dim = self.arena.dim;
+        while self.value.len() < self.arena.discretes.len() {
+            self.value.push(Federation::empty(dim));
+            self.pieces.push(Vec::new());
+        }
         let zone = &self.arena.state(s).zone;
+        let d = self.arena.state(s).discrete.0 as usize;
         let info = self.arena.info(s);
         let v = match self.mode {
             Mode::Reach => info.goal.intersect_dbm(zone),
             Mode::Safety => info.avoid.intersect_dbm(zone),
         };
-        let mut pieces = Vec::new();
+        // Whole zones, not their parts outside the value: a new zone of a discrete state often
+        // contains the older ones, which it then replaces.
         if self.mode == Mode::Reach {
-            pieces.extend(v.zones().iter().map(|z| Piece {
+            self.pieces[d].extend(v.zones().iter().map(|z| Piece {
                 rank: 0,
                 zone: z.clone(),
                 action: Action::Goal,
             }));
         }
-        self.value.push(v);
-        self.pieces.push(pieces);
+        self.value[d].union_with(&v);
     }
 
     /// Whether the initial valuation (all clocks 0) is in the initial state's value.
-    fn decided(&self, s0: StateId) -> bool {
+    fn decided(&self, d0: DiscreteId) -> bool {
         let zeros = vec![0i64; self.arena.dim];
-        self.value[s0.0 as usize].contains_scaled(&zeros, 1)
+        self.value[d0.0 as usize].contains_scaled(&zeros, 1)
     }
 
-    /// Recomputes the value of `s` from its successors'; returns whether it grew.
-    fn reevaluate(&mut self, s: StateId, rank: &mut u64) -> Result<bool, GameError> {
+    /// Recomputes the value of `s` from its successors'; when the value of its discrete state
+    /// grew, returns the past of the new part.
+    fn reevaluate(&mut self, s: StateId, rank: &mut u64) -> Result<Option<Federation>, GameError> {
         let dim = self.arena.dim;
         let st = self.arena.state(s);
+        assert!(st.explored, "re-evaluating a state whose moves are unknown");
+        let d = st.discrete.0 as usize;
         let info = self.arena.info(s);
         let zone = &st.zone;
-        let old = &self.value[s.0 as usize];
+        // Delays from `zone` stay in it (it is delay-closed within the invariant), so only
+        // the value inside it matters here.
+        let old = &self.value[d].intersect_dbm(zone);
         // Per controllable move: the valuations where taking it reaches the successor's value
         // (reachability: into Win; safety: out of Lose).
         let mut take: Vec<(usize, Federation)> = Vec::new();
@@ -257,14 +337,14 @@ impl<'n> Game<'n> {
         for m in &st.moves {
             let mut guard = zone.clone();
             guard.intersect(&info.guards[m.transition]);
-            let tz = Federation::from_dbm(self.arena.state(m.target).zone.clone());
+            let tz = Federation::from_dbm(m.image.clone());
             let enabled = if m.controllable {
                 &mut enabled_c
             } else {
                 &mut enabled_u
             };
             enabled.union_with(&tz.pre_edge(&guard, &m.assigns)?);
-            let tv = &self.value[m.target.0 as usize];
+            let tv = &self.value[m.target.0 as usize].intersect_dbm(&m.image);
             let (into_value, out_of_value) = (tv, tz.subtract(tv));
             match (self.mode, m.controllable) {
                 (Mode::Reach, true) => {
@@ -341,12 +421,13 @@ impl<'n> Game<'n> {
         };
         let delta = new.subtract(old);
         if delta.is_empty() {
-            return Ok(false);
+            return Ok(None);
         }
+        let delta_down = delta.down();
         if self.mode == Mode::Reach {
             *rank += 1;
-            let pieces = &mut self.pieces[s.0 as usize];
-            let mut rest = delta;
+            let pieces = &mut self.pieces[d];
+            let mut rest = delta.clone();
             for (t, p) in take {
                 let part = rest.intersect(&p);
                 rest = rest.subtract(&part);
@@ -362,12 +443,11 @@ impl<'n> Game<'n> {
                 action: Action::Wait,
             }));
         }
-        let mut new = new;
-        if new.len() > 8 {
-            new.reduce();
-        }
-        self.value[s.0 as usize] = new;
-        Ok(true)
+        // `new` covers the old value inside the zone: adding its zones (rather than the
+        // fragments of `delta`) lets them absorb the old zones they contain.
+        let value = &mut self.value[d];
+        value.union_with(&new);
+        Ok(Some(delta_down))
     }
 
     /// The verdict for the initial state.

@@ -117,18 +117,20 @@ impl Strategy {
             clocks.push(format!("#t{}", clocks.len()));
         }
         let mut by_discrete: HashMap<u32, Vec<Rule>> = HashMap::new();
-        for (k, st) in arena.states.iter().enumerate() {
-            let s = StateId(k as u32);
-            let info = arena.info(s);
-            let rules = by_discrete.entry(st.discrete.0).or_default();
+        for (d, info) in arena.discretes.iter().enumerate() {
+            let rules = by_discrete.entry(d as u32).or_default();
             let mk = |p: &Piece| Rule {
                 rank: p.rank,
                 zone: p.zone.clone(),
                 decision: decision(net, &info.transitions, p.action),
             };
             match game.mode {
-                Mode::Reach => rules.extend(game.pieces[k].iter().map(mk)),
-                Mode::Safety => rules.extend(safety_pieces(game, s).iter().map(mk)),
+                Mode::Reach => rules.extend(game.pieces[d].iter().map(mk)),
+                Mode::Safety => {
+                    for &s in &arena.by_discrete[d] {
+                        rules.extend(safety_pieces(game, s).iter().map(mk));
+                    }
+                }
             }
         }
         let mut states: Vec<StateRules> = by_discrete
@@ -254,20 +256,30 @@ impl Strategy {
 }
 
 /// Safety: outside `Lose`, take a controllable move out of `Lose` where waiting may lead into
-/// it, wait elsewhere.
+/// it or where time cannot pass and a controllable move is enabled, wait elsewhere.
 fn safety_pieces(game: &Game<'_>, s: StateId) -> Vec<Piece> {
     let arena = &game.arena;
     let st = arena.state(s);
     let info = arena.info(s);
-    let lose = &game.value[s.0 as usize];
+    let lose = &game.value[st.discrete.0 as usize].intersect_dbm(&st.zone);
     let mut safe = Federation::from_dbm(st.zone.clone()).subtract(lose);
-    let danger = safe.intersect(&lose.down());
+    // Where waiting may lead into Lose, and where time cannot pass while a controllable move
+    // is enabled (the controller must then move: rule 5), take a move out of Lose.
+    let mut must_move = lose.down();
+    for m in st.moves.iter().filter(|m| m.controllable) {
+        let mut guard = st.zone.clone();
+        guard.intersect(&info.guards[m.transition]);
+        if let Ok(enabled) = Federation::from_dbm(m.image.clone()).pre_edge(&guard, &m.assigns) {
+            must_move.union_with(&arena.boundary(s).intersect(&enabled));
+        }
+    }
+    let danger = safe.intersect(&must_move);
     let mut out = Vec::new();
     let mut rest_danger = danger;
     for m in st.moves.iter().filter(|m| m.controllable) {
         let mut guard = st.zone.clone();
         guard.intersect(&info.guards[m.transition]);
-        let tz = Federation::from_dbm(arena.state(m.target).zone.clone());
+        let tz = Federation::from_dbm(m.image.clone());
         let escape = tz.subtract(&game.value[m.target.0 as usize]);
         let Ok(p) = escape.pre_edge(&guard, &m.assigns) else {
             continue;
