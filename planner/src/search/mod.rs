@@ -326,7 +326,7 @@ fn gap_table(d: &Domain) -> Vec<Vec<Option<i64>>> {
                 let Some(dv) = dist[v.index()] else { continue };
                 for t in &vv.transitions {
                     let cand = dv.saturating_add(w[v.index()]);
-                    if dist[t.to.index()].is_none_or(|x| cand < x) {
+                    if dist[t.to.index()].map_or(true, |x| cand < x) {
                         dist[t.to.index()] = Some(cand);
                         changed = true;
                     }
@@ -870,8 +870,7 @@ impl Search<'_> {
                     .iter()
                     .all(|&x| x == domain_lang::model::TokenRef::Trigger),
                 Some(k) => {
-                    refs.iter()
-                        .any(|&x| x == domain_lang::model::TokenRef::Target(k))
+                    refs.contains(&domain_lang::model::TokenRef::Target(k))
                         && refs.iter().all(|&x| tok_of(x).is_some())
                 }
             }
@@ -1139,7 +1138,7 @@ impl Search<'_> {
                 .map(|t| t.to)
                 .collect::<Vec<_>>()
         };
-        let allowed = |a: Option<ValueId>, b: ValueId| a.is_none_or(|a| succ(a).contains(&b));
+        let allowed = |a: Option<ValueId>, b: ValueId| a.map_or(true, |a| succ(a).contains(&b));
         let mut out = Vec::new();
         let mut frontier: Vec<Vec<ValueId>> = vec![Vec::new()];
         for len in 0..=self.opts.max_gap_path {
@@ -1150,7 +1149,7 @@ impl Search<'_> {
                         if path.is_empty() && from.is_none() {
                             true
                         } else {
-                            last.is_none_or(|l| allowed(Some(l), b))
+                            last.map_or(true, |l| allowed(Some(l), b))
                         }
                     }
                     None => !path.is_empty() || from.is_some(),
@@ -1246,10 +1245,7 @@ impl Search<'_> {
         let mut chain: Vec<u32> = Vec::new();
         let mut prev_end = left.map(|a| st.toks[a as usize].end);
         for &v in path {
-            let start = match prev_end {
-                Some(p) => Some(p),
-                None => None,
-            };
+            let start = prev_end;
             let Some(f) = self.new_token(st, tlid, v, None, TokenRole::Planned, start)? else {
                 return Ok(false);
             };

@@ -98,11 +98,6 @@ impl Params {
         &self.doms[v.0 as usize]
     }
 
-    /// Number of variables.
-    pub fn len(&self) -> usize {
-        self.doms.len()
-    }
-
     /// Restrict `v` to one value and propagate.
     pub fn assign(&mut self, v: VarId, val: ParamValue) -> Result<(), Wipeout> {
         let d = &mut self.doms[v.0 as usize];
