@@ -177,7 +177,8 @@ fn draw_figure(
             .y_labels(if log { ((yhi - ylo) as usize) + 1 } else { 8 })
             .label_style((FONT, 13))
             .draw()?;
-        for s in series {
+        let mut labeled = false;
+        for s in series.iter().filter(|s| !s.points.is_empty()) {
             let c = s.color;
             let style = c.stroke_width(2);
             let pts: Vec<(f64, f64)> = s.points.iter().map(|&(x, y, _)| (x, y)).collect();
@@ -188,6 +189,7 @@ fn draw_figure(
             };
             let dashed = s.dashed;
             if i == 0 {
+                labeled = true;
                 anno.label(s.label.clone()).legend(move |(x, y)| {
                     let st = c.stroke_width(2);
                     let (dash, gap) = if dashed { (5, 3) } else { (20, 0) };
@@ -207,7 +209,7 @@ fn draw_figure(
                 sd.map(|d| ErrorBar::new_vertical(x, y - d, y, y + d, c.stroke_width(1), 6))
             }))?;
         }
-        if i == 0 {
+        if labeled {
             chart
                 .configure_series_labels()
                 .background_style(WHITE.mix(0.85))

@@ -97,7 +97,12 @@ impl InstanceDetail {
                 ..InstanceDetail::default()
             });
         };
-        let c = Controller::from_plan(p.clone()).map_err(|e| format!("controller: {e}"))?;
+        // The pipeline's own controller (STNU dispatcher or game strategy), as it wrote it.
+        let c = match &report.artifacts.controller_json {
+            Some(json) => Controller::from_json(json),
+            None => Controller::from_plan(p.clone()),
+        }
+        .map_err(|e| format!("controller: {e}"))?;
         let mut rng = ChaCha8Rng::seed_from_u64(sim.random.seed);
         let traces: Vec<Trace> = (0..sim.random.runs)
             .map(|i| Trace::of(&c, &run_once(&c, Nature::Random, i, &mut rng)))
