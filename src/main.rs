@@ -63,10 +63,11 @@ enum Command {
         /// Planning time limit in seconds (default 60).
         #[arg(long)]
         timeout: Option<f64>,
-        /// Time limit of one game solve in seconds (default 3).
+        /// Time limit of one game solve in seconds (default 10: a safety net; the state limit
+        /// is the budget, and keeps the report deterministic).
         #[arg(long)]
         game_timeout: Option<f64>,
-        /// Symbolic-state limit of one game solve (default 1000000).
+        /// Symbolic-state limit of one game solve (default 20000).
         #[arg(long)]
         max_states: Option<usize>,
         /// Skip the game route (the native DC check alone).

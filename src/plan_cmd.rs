@@ -65,7 +65,7 @@ pub struct PlanRequest {
     pub no_game: bool,
     /// Which controller to synthesize.
     pub controller: ControllerChoice,
-    /// Time limit of one game solve in seconds (default 3).
+    /// Time limit of one game solve in seconds (default 10).
     pub game_timeout: Option<f64>,
     /// Symbolic-state limit of one game solve.
     pub max_states: Option<usize>,

@@ -103,10 +103,12 @@ pub struct PipelineOptions {
     /// Run the game route at all.
     pub game: bool,
     /// Wall-clock limit of one game solve (the time-optimal search solves several games, each
-    /// under this limit).
+    /// under this limit). A safety net: by default `max_states` is what stops an undecided
+    /// game, so that the report is deterministic.
     #[serde(serialize_with = "ser_secs")]
     pub game_timeout: Option<Duration>,
-    /// Limit on symbolic states of one game solve.
+    /// Limit on symbolic states of one game solve (the default, 20,000, is a few seconds on
+    /// the largest rover plans).
     pub max_states: usize,
     /// Also search the time-optimal strategy when the game is winning.
     pub optimal: bool,
@@ -147,8 +149,8 @@ impl Default for PipelineOptions {
             node_limit: None,
             allow_non_dc: false,
             game: true,
-            game_timeout: Some(Duration::from_secs(3)),
-            max_states: 1_000_000,
+            game_timeout: Some(Duration::from_secs(10)),
+            max_states: 20_000,
             optimal: false,
             runs: 20,
             sim_seed: 1,
@@ -383,6 +385,10 @@ pub struct OptimalRecord {
     /// tokens end at the horizon this is the horizon; it is not the simulator's duration (the
     /// start of the last tokens).
     pub worst_case: Option<TimeBound>,
+    /// The same bound exactly, in game ticks (`scale` per plan unit).
+    pub worst_case_ticks: Option<TimeBound>,
+    /// Game ticks per plan unit (`2D + 1` in the standard semantics).
+    pub scale: i64,
 }
 
 /// The synthesized controller.
@@ -1148,6 +1154,8 @@ fn optimal_stage(
                 value: b.value.div_euclid(scale) + i64::from(b.value.rem_euclid(scale) != 0),
                 strict: b.strict && b.value.rem_euclid(scale) == 0,
             }),
+            worst_case_ticks: optimal,
+            scale,
         },
         Err(e) => {
             run.report

@@ -110,12 +110,14 @@ fn verdicts(r: &PipelineReport) -> Vec<String> {
         });
     }
     if let Some(o) = &r.optimal {
-        out.push(match o.worst_case {
-            Some(b) => format!(
-                "time-optimal (game): every timeline's last token ended by time {b} ({})",
+        out.push(match (o.worst_case, o.worst_case_ticks) {
+            (Some(b), Some(t)) => format!(
+                "time-optimal (game): every timeline's last token ended by time {b} (exactly {} {:.3}; {})",
+                if t.strict { "<" } else { "<=" },
+                t.value as f64 / o.scale as f64,
                 time(r.seconds(Stage::Optimal))
             ),
-            None => format!("time-optimal (game): {:?}", o.verdict),
+            _ => format!("time-optimal (game): {:?}", o.verdict),
         });
     }
     if let Some(c) = &r.controller {
