@@ -323,11 +323,7 @@ impl<'a> Executive<'a> {
             ));
         }
         self.now = now;
-        for p in 0..self.c.len() {
-            let p = TimePointId(p as u32);
-            let Some((a, _, hi)) = self.c.contingent_ticks(p) else {
-                continue;
-            };
+        for &(p, a, _, hi) in &self.c.nature {
             if let (None, Some(ta)) = (self.schedule()[p.index()], self.schedule()[a.index()]) {
                 if now > ta.saturating_add(hi) {
                     return Err(self.reject(

@@ -155,6 +155,8 @@ pub struct Controller {
     form: Dispatchable,
     owners: Vec<PointOwners>,
     game: Option<Box<strategy::Game>>,
+    /// Nature's points `(point, activation, min, max)`, ticks: what the executive watches.
+    nature: Vec<(TimePointId, TimePointId, i64, i64)>,
 }
 
 impl Controller {
@@ -298,13 +300,19 @@ impl Controller {
                 }
             }
         }
-        Ok(Controller {
+        let mut c = Controller {
             file,
             stnu,
             form,
             owners,
             game,
-        })
+            nature: Vec::new(),
+        };
+        c.nature = (0..c.len())
+            .map(|p| TimePointId(p as u32))
+            .filter_map(|p| c.contingent_ticks(p).map(|(a, lo, hi)| (p, a, lo, hi)))
+            .collect();
+        Ok(c)
     }
 
     /// The plan.

@@ -132,10 +132,11 @@ pub fn run_once(c: &Controller, nature: Nature, run: usize, rng: &mut impl Rng) 
     let mut now = 0i64;
     // Each iteration executes or observes at least one point, or advances time.
     for _ in 0..4 * (n + 2) * (n + 2) {
-        for (p, f) in fire.iter_mut().enumerate() {
+        for &(p, ..) in &c.nature {
+            let f = &mut fire[p.index()];
             if *f == Some(now) {
                 *f = None;
-                if let Err(r) = exec.observe_tick(TimePointId(p as u32), now) {
+                if let Err(r) = exec.observe_tick(p, now) {
                     violations.push(format!("executive rejected nature: {r}"));
                 }
             }
@@ -151,10 +152,8 @@ pub fn run_once(c: &Controller, nature: Nature, run: usize, rng: &mut impl Rng) 
             }
         };
         let acted = matches!(step, Step::Act { .. });
-        for p in 0..n {
-            let Some((a, lo, hi)) = c.contingent_ticks(TimePointId(p as u32)) else {
-                continue;
-            };
+        for &(p, a, lo, hi) in &c.nature {
+            let p = p.index();
             let Some(ta) = exec.schedule()[a.index()] else {
                 continue;
             };
