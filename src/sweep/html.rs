@@ -155,3 +155,18 @@ pub(crate) fn report(
     s.push_str("</body>\n</html>\n");
     Ok(s)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn text_and_svg_are_made_safe_for_the_page() {
+        assert_eq!(
+            escape("<a href=\"x\">&'"),
+            "&lt;a href=&quot;x&quot;&gt;&amp;&#39;"
+        );
+        let svg = "<svg width=\"1\" xmlns=\"http://www.w3.org/2000/svg\">\n</svg>\n";
+        assert_eq!(inline_svg(svg), "<svg width=\"1\">\n</svg>\n");
+    }
+}

@@ -11,16 +11,21 @@
 //! Output ([`SweepResult::write`]): `results.csv`, `results.md` (the figures as tables),
 //! one SVG chart per figure (plotters' SVG backend) and a self-contained `report.html`.
 //!
-//! ```no_run
-//! use keen::sweep::{sweep, Grid, SweepOptions};
+//! ```
+//! use keen::sweep::{sweep, Grid, Status, SweepOptions};
 //! let opts = SweepOptions {
-//!     grid: Grid { pictures: vec![1], windows: vec![1, 2], flex: vec![0, 10] },
+//!     grid: Grid { pictures: vec![1], windows: vec![1, 2], flex: vec![10] },
 //!     runs: 3,
+//!     max_states: 500, // the game stops undecided here: "limit reached" in its column
 //!     ..SweepOptions::default()
 //! };
 //! let result = sweep(&opts).unwrap();
-//! assert_eq!(result.rows.len(), 4);
-//! result.write(std::path::Path::new("sweep-out")).unwrap();
+//! assert_eq!(result.rows.len(), 2);
+//! assert!(result.rows.iter().all(|r| r.status == Status::Controller));
+//! let dir = std::env::temp_dir().join(format!("keen-sweep-doc-{}", std::process::id()));
+//! let files = result.write(&dir).unwrap();
+//! assert_eq!(files.len(), keen::sweep::OUTPUT_FILES.len());
+//! # std::fs::remove_dir_all(&dir).unwrap();
 //! ```
 
 mod charts;

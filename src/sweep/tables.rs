@@ -384,3 +384,65 @@ pub fn markdown(result: &SweepResult) -> String {
     }
     s
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::rover::RoverParams;
+
+    fn row(pictures: u32, flex: u32, status: Status) -> SweepRow {
+        let p = RoverParams {
+            pictures,
+            windows: 1,
+            flex,
+        };
+        let mut r = SweepRow::empty(p, status, String::new());
+        if status == Status::Controller {
+            r.planning_s = Some(0.5);
+            r.execution = Some(MeanSd {
+                mean: 41.0,
+                sd: 2.4,
+            });
+        }
+        r
+    }
+
+    #[test]
+    fn csv_fields_are_quoted_only_when_needed() {
+        assert_eq!(field("plain"), "plain");
+        assert_eq!(field("a,b"), "\"a,b\"");
+        assert_eq!(field("say \"x\""), "\"say \"\"x\"\"\"");
+        let mut r = row(1, 0, Status::Error);
+        r.detail = "panicked: a, b".into();
+        let text = csv(&[r]);
+        let line = text.lines().nth(1).unwrap();
+        assert!(line.ends_with(",\"panicked: a, b\""), "{line}");
+        assert!(line.contains(",error,"));
+    }
+
+    #[test]
+    fn figure_cells_say_why_a_measure_is_missing() {
+        let rows = [
+            row(1, 0, Status::Controller),
+            row(1, 20, Status::Limit),
+            row(3, 0, Status::Error),
+            row(3, 20, Status::NoDcPlan),
+        ];
+        let t = Table::of(&rows, |r| r.planning_s.map(fmt_s));
+        assert_eq!(
+            t.header,
+            [
+                "pictures (horizon)",
+                "1 wind, 0 s flex",
+                "1 wind, 20 s flex"
+            ]
+        );
+        assert_eq!(t.rows[0], ["1 (H 150)", "0.500", "limit"]);
+        assert_eq!(t.rows[1], ["3 (H 350)", "error", "N/A"]);
+        let e = Table::of(&rows, |r| r.execution.map(mean_sd));
+        assert_eq!(e.rows[0][1], "41 ± 2");
+        assert!(e
+            .markdown()
+            .starts_with("| pictures (horizon) | 1 wind, 0 s flex |"));
+    }
+}
