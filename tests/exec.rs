@@ -526,6 +526,16 @@ fn strategy_controller_round_trips_through_controller_json() {
             serde_json::to_string(&b).unwrap()
         );
     }
+    // From a game solved by the caller: the same controller.
+    let (d, plan) = tiny((1, 3), 2, false);
+    let g = keen::encode::GameNet::from_plan(&plan, &d, planner::temporal::Semantics::Standard)
+        .unwrap();
+    let m = g.to_model().unwrap();
+    let net = tga::model::Network::compile(&tga::xta::parse(&m.xta, "m.xta").unwrap()).unwrap();
+    let q = tga::query::parse_query(&m.query, "m.q").unwrap();
+    let game = tga::game::solve(&net, &q, &Default::default()).unwrap();
+    let same = Controller::from_solved_game(plan, &g, &m, &game.strategy().unwrap()).unwrap();
+    assert_eq!(same.to_json(), text);
     // A strategy whose move is not a move of the model, or a kind without its game.
     let broken = text.replacen("\"take\"", "\"jump\"", 1);
     assert!(matches!(

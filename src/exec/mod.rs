@@ -52,6 +52,16 @@
 //! assert_eq!(report.violations, 0);
 //! assert!(report.min >= 40.0);
 //! ```
+//!
+//! The strategy controller, on a plan whose timed game solves in milliseconds:
+//! ```
+//! use keen::exec::{drill_radio_plan, simulate, Controller, ControllerKind, Nature};
+//! let (domain, plan) = drill_radio_plan((1, 3), 1, false).unwrap();
+//! let c = Controller::from_strategy(plan, &domain, &Default::default()).unwrap();
+//! assert_eq!(c.kind(), ControllerKind::TgaStrategy);
+//! let again = Controller::from_json(&c.to_json()).unwrap();
+//! assert_eq!(simulate(&again, Nature::Adversarial, 50, 1).violations, 0);
+//! ```
 
 mod executive;
 mod protocol;
@@ -199,7 +209,20 @@ impl Controller {
         let Some(strategy) = game.strategy() else {
             return Err(ControllerError::NotWinning(game.verdict()));
         };
-        let lanes = g
+        Self::from_solved_game(plan, &g, &model, &strategy)
+    }
+
+    /// The strategy controller of a game solved elsewhere: `game` and `model` are
+    /// [`crate::encode::GameNet::from_plan`] of `plan` (standard semantics) and its
+    /// [`crate::encode::GameNet::to_model`], `strategy` the winning strategy of that model's
+    /// query. Saves solving again what a caller has solved already.
+    pub fn from_solved_game(
+        plan: Plan,
+        game: &crate::encode::GameNet,
+        model: &crate::encode::Model,
+        strategy: &tga::game::Strategy,
+    ) -> Result<Self, ControllerError> {
+        let lanes = game
             .lanes
             .iter()
             .map(|l| LaneFile {
@@ -213,9 +236,9 @@ impl Controller {
             kind: ControllerKind::TgaStrategy,
             plan,
             game: Some(GameFile {
-                scale: g.scale,
-                model: model.xta,
-                query: model.query,
+                scale: game.scale,
+                model: model.xta.clone(),
+                query: model.query.clone(),
                 lanes,
                 strategy: strategy.to_json(),
             }),
