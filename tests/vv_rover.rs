@@ -24,8 +24,9 @@ fn rover_dir() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("problems/rover")
 }
 
-/// Plans one instance and validates it; `None` when the planner finds no plan within limits.
-fn run(name: &str, plan_secs: u64, optimal: bool) -> Option<(bool, PlanDc)> {
+/// Plans one instance and validates it; `Err` says why there is no plan (the search space was
+/// exhausted, or a limit stopped it).
+fn run(name: &str, plan_secs: u64, optimal: bool) -> Result<(bool, PlanDc), String> {
     let dir = rover_dir().join(name);
     let d = std::fs::read_to_string(dir.join("rover.ddl")).unwrap();
     let p = std::fs::read_to_string(dir.join("rover.pdl")).unwrap();
@@ -36,19 +37,21 @@ fn run(name: &str, plan_secs: u64, optimal: bool) -> Option<(bool, PlanDc)> {
         allow_non_dc: true,
         ..Options::default()
     };
-    let Outcome::Found { plan, dc, .. } = plan(&domain, &problem, &opts).unwrap() else {
-        return None;
+    let plan = match plan(&domain, &problem, &opts).unwrap() {
+        Outcome::Found { plan, dc, .. } => (plan, dc),
+        Outcome::Exhausted { .. } => return Err("no plan exists (search space exhausted)".into()),
+        Outcome::Limit { which, .. } => return Err(format!("no plan within the {which} limit")),
     };
     let solve = SolveOptions {
         max_states: BUDGET_STATES,
         timeout: Some(Duration::from_secs(BUDGET_SECS)),
     };
-    let r = validate_plan(&plan, &domain, Semantics::Standard, optimal, &solve).unwrap();
-    Some((dc, r))
+    let r = validate_plan(&plan.0, &domain, Semantics::Standard, optimal, &solve).unwrap();
+    Ok((plan.1, r))
 }
 
 fn check(name: &str) -> PlanDc {
-    let (planner_dc, r) = run(name, 30, false).expect("the planner solves this instance");
+    let (planner_dc, r) = run(name, 60, false).expect("the planner solves this instance");
     assert_ne!(
         r.game,
         Verdict::Unknown,
@@ -63,12 +66,19 @@ fn check(name: &str) -> PlanDc {
     r
 }
 
-/// The one-picture, one-window instances: native and game verdicts agree (release only: the
-/// game takes seconds there, minutes in a debug build).
+/// A subset from the smallest instances to the hardest DC one (5 pictures, 4 windows, 10 s):
+/// native and game verdicts agree (release only: planning and solving take seconds in a
+/// debug build).
 #[test]
-#[cfg_attr(debug_assertions, ignore = "release only (seconds of game solving)")]
-fn small_rover_plans_agree() {
-    for name in ["p1-w1-f0", "p1-w1-f10"] {
+#[cfg_attr(debug_assertions, ignore = "release only")]
+fn rover_subset_agrees() {
+    for name in [
+        "p1-w1-f0",
+        "p1-w1-f10",
+        "p2-w2-f10",
+        "p3-w3-f10",
+        "p5-w4-f10",
+    ] {
         let r = check(name);
         eprintln!(
             "{name}: native {:?} game {:?} {:?} in {} µs, {} states",
@@ -80,7 +90,7 @@ fn small_rover_plans_agree() {
 /// The 60-instance table (long: run with `--ignored --nocapture`). Fails on a disagreement;
 /// undecided instances are listed.
 #[test]
-#[ignore = "the whole family: tens of minutes"]
+#[ignore = "the whole family (seconds to minutes, with the planner's proofs of infeasibility)"]
 fn rover_family_table() {
     println!("| instance | planner DC | native | game | agree | locations | edges | clocks | bytes | encode µs | native µs | game µs | strategy µs | states |");
     println!("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|");
@@ -91,11 +101,11 @@ fn rover_family_table() {
             for f in [0, 10, 20] {
                 let name = format!("p{n}-w{w}-f{f}");
                 match run(&name, 60, false) {
-                    None => {
+                    Err(why) => {
                         no_plan.push(name.clone());
-                        println!("| {name} | no plan within 60 s | | | | | | | | | | | | |")
+                        println!("| {name} | {why} | | | | | | | | | | | | |")
                     }
-                    Some((dc, r)) => {
+                    Ok((dc, r)) => {
                         if r.agree() {
                             agree += 1;
                         } else if r.game == Verdict::Unknown {
