@@ -3,6 +3,10 @@
 //! solved with their strategy, and time-optimally. Models come from `tests/game_support`
 //! (seeded). Sizes are chosen so that each run finishes in seconds; the table in the
 //! helper's report records how states, federation sizes and time grow beyond them.
+//!
+//! `game/rover` solves games exported by `keen export` from rover plans (`benches/data`,
+//! UPPAAL `.xta` + `.q`): 9 to 14 clocks, 5 plan lanes with their state variables and the
+//! observer, no invariants on the plan lanes (the controller may start a token at any time).
 
 #[path = "../tests/game_support/mod.rs"]
 mod game_support;
@@ -76,5 +80,28 @@ fn plan_bench(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, production_cell_bench, plan_bench);
+/// The exported rover models of `benches/data`, by plan name.
+const ROVER: [&str; 3] = ["p1-w1-f10", "p1-w2-f10", "p2-w1-f10"];
+
+fn rover_bench(c: &mut Criterion) {
+    let mut g = c.benchmark_group("game/rover");
+    g.sample_size(10);
+    let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/benches/data");
+    for name in ROVER {
+        let src = std::fs::read_to_string(format!("{dir}/rover-{name}.xta")).expect("model");
+        let q = std::fs::read_to_string(format!("{dir}/rover-{name}.q")).expect("query");
+        let n = net(&src);
+        let q = tga::query::parse_query(q.trim(), "q").unwrap();
+        g.bench_with_input(BenchmarkId::new("strategy", name), &name, |b, _| {
+            b.iter(|| {
+                let game = solve(&n, &q, &SolveOptions::default()).unwrap();
+                assert_eq!(game.verdict(), Verdict::Winning);
+                game.strategy().unwrap().len()
+            })
+        });
+    }
+    g.finish();
+}
+
+criterion_group!(benches, production_cell_bench, plan_bench, rover_bench);
 criterion_main!(benches);

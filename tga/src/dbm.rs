@@ -163,30 +163,32 @@ impl Dbm {
             return false;
         }
         let n = self.dim;
-        let mut tightened = 0;
-        let mut last = (0, 0);
-        for (k, (a, b)) in self.m.iter_mut().zip(other.m.iter()).enumerate() {
+        // Few tightened entries (a guard, an invariant): one incremental closure each, O(n²),
+        // instead of the full O(n³) closure. The entries of `other` are canonical, so applying
+        // them one by one gives the same canonical intersection.
+        let mut tight: smallvec::SmallVec<[(usize, usize); 8]> = smallvec::SmallVec::new();
+        for (k, (a, b)) in self.m.iter().zip(other.m.iter()).enumerate() {
             if *b < *a {
-                *a = *b;
-                tightened += 1;
-                last = (k / n, k % n);
-            }
-        }
-        match tightened {
-            0 => true,
-            1 => {
-                // One entry: the incremental closure after a consistency check is enough.
-                let (i, j) = last;
-                if self.m[i * n + j].add(self.m[j * n + i]) < Bound::LE_ZERO {
-                    self.mark_empty();
-                    false
-                } else {
-                    self.close_ij(i, j);
-                    true
+                tight.push((k / n, k % n));
+                if tight.len() * 2 > n {
+                    break;
                 }
             }
-            _ => self.close(),
         }
+        if tight.len() * 2 <= n {
+            for (i, j) in tight {
+                if !self.constrain(i, j, other.m[i * n + j]) {
+                    return false;
+                }
+            }
+            return true;
+        }
+        for (a, b) in self.m.iter_mut().zip(other.m.iter()) {
+            if *b < *a {
+                *a = *b;
+            }
+        }
+        self.close()
     }
 
     /// True when the two zones share a point (neither is modified).
