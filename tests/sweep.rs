@@ -141,25 +141,36 @@ fn same_seed_same_rows_apart_from_timings() {
 
 #[test]
 fn timed_out_instances_are_recorded_and_the_sweep_goes_on() {
+    // Five pictures cannot be planned, solved, synthesized and simulated in 1 ms.
     let o = SweepOptions {
-        timeout: Duration::from_millis(200),
-        // The game would run far longer than the instance's budget.
-        game_timeout: Duration::from_secs(5),
-        max_states: usize::MAX,
+        grid: Grid {
+            pictures: vec![5],
+            windows: vec![3, 4],
+            flex: vec![10],
+        },
+        timeout: Duration::from_millis(1),
+        max_states: 50_000,
+        game_timeout: Duration::from_secs(2),
         ..small()
     };
     let result = sweep(&o).unwrap();
-    assert_eq!(result.rows.len(), 4);
+    assert_eq!(result.rows.len(), 2);
     for r in &result.rows {
         assert_eq!(r.status, Status::Limit, "{}", r.name);
-        assert!(r.detail.contains("sweep timeout"), "{}", r.detail);
-        assert!(r.total_s >= 0.2 && r.total_s < 4.0, "{}", r.total_s);
+        // The watchdog, or the planner's own time limit (half the budget) first; the
+        // watchdog alone is tested with a sleeping runner in src/sweep/run.rs.
+        assert!(
+            r.detail.contains("sweep timeout") || r.detail == "planning: time limit",
+            "{}",
+            r.detail
+        );
+        assert!(r.total_s >= 0.001 && r.total_s < 4.0, "{}", r.total_s);
     }
     // The timed-out rows still make every file.
     let dir = out_dir("timeout");
     result.write(&dir).unwrap();
     let csv = std::fs::read_to_string(dir.join("results.csv")).unwrap();
-    assert_eq!(csv.lines().filter(|l| l.contains(",limit,")).count(), 4);
+    assert_eq!(csv.lines().filter(|l| l.contains(",limit,")).count(), 2);
     std::fs::remove_dir_all(&dir).unwrap();
 }
 
