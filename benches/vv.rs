@@ -1,6 +1,6 @@
 //! Plan execution validation by game: encoding a rover plan as a timed game (`keen::encode`,
 //! standard semantics) and solving its control query (`tga::game::solve`). Goal (issue 7):
-//! encoding ≤ 1 ms, game verdict + strategy ≤ 1 s on the hardest DC instance.
+//! encoding ≤ 1 ms, game verdict + strategy ≤ 1 s on the hardest DC instance (p5-w4-f10).
 //!
 //! `cargo bench --bench vv`
 
@@ -32,7 +32,7 @@ fn rover(name: &str) -> Option<(Plan, domain_lang::model::Domain)> {
 
 fn encode_and_solve(c: &mut Criterion) {
     let mut enc = c.benchmark_group("vv/encode");
-    let plans: Vec<_> = ["p1-w1-f0", "p1-w1-f10", "p2-w2-f10"]
+    let plans: Vec<_> = ["p1-w1-f0", "p1-w1-f10", "p2-w2-f10", "p5-w4-f10"]
         .iter()
         .filter_map(|n| match rover(n) {
             Some(x) => Some((n.to_string(), x)),
