@@ -77,7 +77,8 @@ pub(crate) struct Arena<'n> {
     /// DBM dimension: the network's clocks plus any extra clocks (time-optimal).
     pub dim: usize,
     pub objective: Objective,
-    /// Extra conjunct on the goal (time-optimal: the global time clock's bound).
+    /// Extra conjunct on the goal (time-optimal: the global time clock's bound). It may only
+    /// bound never-reset clocks from above: zones past it are not explored.
     pub goal_extra: Option<Dbm>,
     exploration: Exploration,
     max_bounds: Vec<i64>,
@@ -394,7 +395,14 @@ impl<'n> Arena<'n> {
         // A zone of settled valuations (say the observer's error location) keeps its initial
         // value whatever its moves lead to: its successors need not be explored. (The value
         // of a goal point includes it; of an avoid point, `bad` excludes it.)
-        if self.discretes[d.0 as usize].settled.contains_dbm(&zone) {
+        // Time-optimal games: the goal also needs the never-reset clock `#t` within its bound,
+        // so a zone past it (every valuation above the bound; zones are closed under delay)
+        // can never win either.
+        let past_deadline = self
+            .goal_extra
+            .as_ref()
+            .is_some_and(|g| !zone.intersects(g));
+        if past_deadline || self.discretes[d.0 as usize].settled.contains_dbm(&zone) {
             n_trans = 0;
         }
         let mut moves = Vec::new();
