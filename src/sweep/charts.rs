@@ -279,15 +279,9 @@ fn specs() -> [FigureSpec<'static>; 5] {
                 (", plain", false, |r| {
                     r.execution.map(|e| (e.mean, Some(e.sd)))
                 }),
-                (
-                    ", time-optimal (simulated, else guaranteed worst case)",
-                    true,
-                    |r| {
-                        r.execution_optimal
-                            .map(|e| (e.mean, Some(e.sd)))
-                            .or(r.optimal_worst_case.map(|w| (w, None)))
-                    },
-                ),
+                (", time-optimal", true, |r| {
+                    r.execution_optimal.map(|e| (e.mean, Some(e.sd)))
+                }),
             ],
         },
     ]

@@ -104,9 +104,10 @@ pub struct SweepRow {
     pub execution: Option<MeanSd>,
     /// Simulated plan duration of the time-optimal controller (Fig. 8b).
     pub execution_optimal: Option<MeanSd>,
-    /// The least worst-case plan duration the time-optimal game strategy guarantees, seconds
-    /// from the plan's origin.
-    pub optimal_worst_case: Option<f64>,
+    /// The time by which the time-optimal game strategy forces the game's goal, seconds (the
+    /// pipeline's `OptimalRecord::worst_case`). The plan automata reach their goal at the
+    /// horizon, so this is a bound of the game, not a simulated duration.
+    pub optimal_goal_bound: Option<f64>,
     /// Simulated runs that broke the plan (plain and optimal together).
     pub violations: Option<usize>,
     /// Wall time of the whole instance.
@@ -137,7 +138,7 @@ impl SweepRow {
             strategy_optimal_s: None,
             execution: None,
             execution_optimal: None,
-            optimal_worst_case: None,
+            optimal_goal_bound: None,
             violations: None,
             total_s: 0.0,
         }

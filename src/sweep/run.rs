@@ -156,7 +156,7 @@ impl From<(RoverParams, &PipelineReport)> for SweepRow {
             });
             row.violations = Some(sim.violations);
         }
-        row.optimal_worst_case = report
+        row.optimal_goal_bound = report
             .optimal
             .as_ref()
             .and_then(|o| o.worst_case)

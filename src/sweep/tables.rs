@@ -34,7 +34,7 @@ pub const CSV_HEADER: [&str; 28] = [
     "exec_sd_s",
     "exec_optimal_mean_s",
     "exec_optimal_sd_s",
-    "optimal_worst_case_s",
+    "optimal_goal_bound_s",
     "violations",
     "total_s",
     "detail",
@@ -98,7 +98,7 @@ pub(crate) fn csv_cells(r: &SweepRow) -> Vec<String> {
         dur(r.execution.map(|e| e.sd)),
         dur(r.execution_optimal.map(|e| e.mean)),
         dur(r.execution_optimal.map(|e| e.sd)),
-        dur(r.optimal_worst_case),
+        dur(r.optimal_goal_bound),
         opt(r.violations),
         format!("{:.6}", r.total_s),
         r.detail.clone(),
@@ -287,11 +287,11 @@ pub(crate) fn figure_tables(rows: &[SweepRow]) -> Vec<(usize, String, Table)> {
         ),
         (
             4,
-            "(b) time-optimal controller. Cell: simulated plan duration in seconds, mean ± standard deviation over the runs; where the time-optimal strategy is not executed, `≤ W`: the least worst-case duration its game guarantees.".into(),
+            "(b) time-optimal controller. Cell: simulated plan duration in seconds, mean ± standard deviation over the runs. No time-optimal controller is executable yet (the pipeline's controller is the plain winning strategy), so where the time-optimal search succeeded the cell shows `≤ W`: the time by which its strategy forces the game's goal. The plan automata reach their goal at the horizon, so W is a bound of the game, not a plan duration.".into(),
             Table::of(rows, |r| {
                 r.execution_optimal
                     .map(mean_sd)
-                    .or(r.optimal_worst_case.map(|w| format!("≤ {w:.0}")))
+                    .or(r.optimal_goal_bound.map(|w| format!("≤ {w:.0}")))
             }),
         ),
     ]
