@@ -163,6 +163,13 @@ pub(super) fn redundant(
             removed[i] = e.w >= 0;
             continue;
         }
+        // Removals keep every distance (each removed bound is implied by the rest), so a
+        // strictly shorter path than the bound exists in the current graph and does not use
+        // the bound's own edge: redundant without a search. Only tight bounds need one.
+        if dist.get(e.a, e.b).is_some_and(|x| x < e.w) {
+            removed[i] = true;
+            continue;
+        }
         // Shortest reduced path a → b avoiding edge i and the removed ones.
         best.iter_mut().for_each(|x| *x = None);
         heap.clear();
