@@ -618,6 +618,13 @@ pub fn synthesize_kind_command(
 /// A DC plan for one instance of the rover family (generated, planned with the default
 /// search options): the instances the tests and benches run.
 pub fn rover_plan(params: crate::rover::RoverParams) -> Result<Plan, String> {
+    rover_instance(params).map(|(_, plan)| plan)
+}
+
+/// [`rover_plan`] with the instance's domain (which the timed game's StateVars need).
+pub fn rover_instance(
+    params: crate::rover::RoverParams,
+) -> Result<(domain_lang::model::Domain, Plan), String> {
     let inst = crate::rover::generate(params).map_err(|e| e.to_string())?;
     let a = domain_lang::lower::analyze(&inst.domain_text, Some(&inst.problem_text));
     let (Some(d), Some(p)) = (a.domain, a.problem) else {
@@ -629,7 +636,7 @@ pub fn rover_plan(params: crate::rover::RoverParams) -> Result<Plan, String> {
     match planner::search::plan(&d, &p, &planner::search::Options::default())
         .map_err(|e| e.to_string())?
     {
-        planner::search::Outcome::Found { plan, .. } => Ok(*plan),
+        planner::search::Outcome::Found { plan, .. } => Ok((d, *plan)),
         _ => Err(format!("{}: no DC plan", inst.name)),
     }
 }
