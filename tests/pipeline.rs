@@ -73,16 +73,10 @@ fn a_rover_instance_end_to_end() {
     assert!(r.native_dc.as_ref().unwrap().dynamically_controllable);
     let g = r.game_dc.as_ref().unwrap();
     assert!(g.model.locations > 0 && g.model.clocks > 0 && g.model.bytes > 0);
-    match g.verdict {
-        // Today the game is undecided on rover plans within small limits; when it decides, it
-        // must agree.
-        Verdict::Unknown => {
-            assert_eq!(g.limit.as_deref(), Some("states"));
-            assert_eq!(r.stage(Stage::DcGame).unwrap().status, StageStatus::Limit);
-            assert!(render_text(&r).contains("game DC: unknown within limits ("));
-        }
-        v => assert_eq!(v, Verdict::Winning),
-    }
+    // The reduced encoding decides this plan in a few hundred symbolic states (well inside
+    // the budget), and a decided game must agree with the native route.
+    assert_eq!(g.verdict, Verdict::Winning, "{}", render_text(&r));
+    assert_eq!(r.stage(Stage::DcGame).unwrap().status, StageStatus::Ok);
     let c = r.controller.as_ref().unwrap();
     assert_eq!(c.time_points, r.plan.as_ref().unwrap().time_points);
     assert!(c.constraints > 0 && c.bytes > 0);
@@ -98,7 +92,7 @@ fn a_rover_instance_end_to_end() {
         "native DC: yes",
         "expected duration:",
         "worst-case duration:",
-        "controller: stnu_dispatcher",
+        "controller: tga_strategy (game route)",
         "start [",
         "exit 0: plan found and controller synthesized",
     ] {
