@@ -197,11 +197,17 @@ impl Dbm {
         if self.is_empty() || other.is_empty() {
             return false;
         }
-        // Both canonical: the intersection is empty iff some two-edge cycle `i → j → i`
-        // mixing the two matrices is negative (the closure of the pointwise minimum would
-        // otherwise find no negative cycle).
+        // Both canonical: a negative two-edge cycle `i → j → i` mixing the two matrices proves
+        // the intersection empty, cheaply. It is not the only way (longer mixed cycles), so
+        // without one the intersection is computed.
         let n = self.dim;
-        (0..n).all(|i| (0..n).all(|j| self.m[i * n + j].add(other.m[j * n + i]) >= Bound::LE_ZERO))
+        let two_cycle = (0..n)
+            .any(|i| (0..n).any(|j| self.m[i * n + j].add(other.m[j * n + i]) < Bound::LE_ZERO));
+        if two_cycle {
+            return false;
+        }
+        let mut d = self.clone();
+        d.intersect(other)
     }
 
     /// Zone inclusion `self ⊆ other` (an empty zone is included in everything).
@@ -683,7 +689,7 @@ mod tests {
     }
 
     proptest::proptest! {
-        /// The two-cycle test of `intersects` agrees with computing the intersection.
+        /// `intersects` (with its two-cycle shortcut) agrees with computing the intersection.
         #[test]
         fn intersects_agrees_with_intersect(
             dim in 2usize..6,
