@@ -5,8 +5,8 @@ use std::path::PathBuf;
 use std::process::{Command as Process, Stdio};
 
 use keen::exec::{
-    drill_radio_plan, rover_plan, simulate, Controller, ControllerError, ControllerKind, Executive,
-    Nature, Observation, ObservationKind, Step,
+    drill_radio_plan, rover_instance, rover_plan, simulate, Controller, ControllerError,
+    ControllerKind, Executive, Nature, Observation, ObservationKind, Step,
 };
 use keen::rover::RoverParams;
 use planner::plan::{Controllability, Plan, TokenRole};
@@ -794,6 +794,58 @@ mod executive_properties {
             prop_assert!(done);
             let real: Vec<Option<i64>> = (0..n).map(|p| real(c, &e, p)).collect();
             prop_assert_eq!(c.violations_of(&real), Vec::<String>::new());
+        }
+    }
+}
+
+/// The paper's controller on rover plans whose timed game the solver decides: the winning
+/// strategy and the dispatcher against the same nature seeds, zero violations for both.
+#[test]
+fn rover_strategy_controllers_never_break_the_plan() {
+    let mut classes = vec![RoverParams {
+        pictures: 1,
+        windows: 1,
+        flex: 0,
+    }];
+    if !cfg!(debug_assertions) {
+        classes.extend([
+            RoverParams {
+                pictures: 1,
+                windows: 1,
+                flex: 10,
+            },
+            RoverParams {
+                pictures: 2,
+                windows: 2,
+                flex: 10,
+            },
+            RoverParams {
+                pictures: 5,
+                windows: 4,
+                flex: 10,
+            },
+        ]);
+    }
+    let opts = tga::game::SolveOptions {
+        max_states: 2_000_000,
+        timeout: Some(std::time::Duration::from_secs(30)),
+    };
+    for p in classes {
+        let (d, plan) = rover_instance(p).unwrap();
+        let s = Controller::from_strategy(plan.clone(), &d, &opts)
+            .unwrap_or_else(|e| panic!("{p:?}: {e}"));
+        let n = Controller::from_plan(plan).unwrap();
+        for nature in NATURES {
+            for c in [&s, &n] {
+                let r = simulate(c, nature, RUNS, 5);
+                assert_eq!(
+                    r.violations,
+                    0,
+                    "{p:?} {nature:?} {:?}: {}",
+                    c.kind(),
+                    r.to_text()
+                );
+            }
         }
     }
 }
