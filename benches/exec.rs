@@ -5,7 +5,7 @@
 //! `cargo bench --bench exec`
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
-use keen::exec::{drill_radio_plan, rover_plan, run_once, Controller, Nature};
+use keen::exec::{drill_radio_plan, rover_instance, run_once, Controller, Nature};
 use keen::rover::RoverParams;
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
@@ -29,12 +29,16 @@ fn one_run(c: &mut Criterion) {
             flex: 10,
         },
     ] {
-        let Ok(plan) = rover_plan(p) else {
+        let Ok((domain, plan)) = rover_instance(p) else {
             eprintln!("no DC plan for {p:?}: skipped");
             continue;
         };
-        let ctl = Controller::from_plan(plan).expect("DC plan");
         let name = format!("p{}-w{}-f{}", p.pictures, p.windows, p.flex);
+        match Controller::from_strategy(plan.clone(), &domain, &Default::default()) {
+            Ok(s) => bench_natures(&mut g, &s, "strategy/", &name),
+            Err(e) => eprintln!("{name}: no strategy controller ({e}): skipped"),
+        }
+        let ctl = Controller::from_plan(plan).expect("DC plan");
         bench_natures(&mut g, &ctl, "", &name);
     }
     let (domain, plan) = drill_radio_plan((1, 3), 3, false).expect("drill/radio plan");
