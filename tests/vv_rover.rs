@@ -4,9 +4,8 @@
 //!
 //! The game is given a budget ([`BUDGET_STATES`] stored symbolic states, [`BUDGET_SECS`]
 //! seconds); an instance it cannot decide within it is listed as undecided, never counted as
-//! an agreement. The default run checks a fast subset (release builds: CI runs
-//! `cargo test --release`); the whole family is
-//! `cargo test --release --test vv_rover -- --ignored --nocapture rover_family_table`.
+//! an agreement (and fails the test). CI runs the whole family (`cargo test --release`); the
+//! table is printed by `cargo test --release --test vv_rover -- --nocapture rover_family_table`.
 
 use std::path::PathBuf;
 use std::time::Duration;
@@ -50,47 +49,12 @@ fn run(name: &str, plan_secs: u64, optimal: bool) -> Result<(bool, PlanDc), Stri
     Ok((plan.1, r))
 }
 
-fn check(name: &str) -> PlanDc {
-    let (planner_dc, r) = run(name, 60, false).expect("the planner solves this instance");
-    assert_ne!(
-        r.game,
-        Verdict::Unknown,
-        "{name}: undecided within the budget"
-    );
-    assert!(r.agree(), "{name}: native {:?} game {:?}", r.native, r.game);
-    assert_eq!(
-        r.native,
-        Some(planner_dc),
-        "{name}: planner's own DC verdict"
-    );
-    r
-}
-
-/// A subset from the smallest instances to the hardest DC one (5 pictures, 4 windows, 10 s):
-/// native and game verdicts agree (release only: planning and solving take seconds in a
-/// debug build).
+/// The 60-instance table (`--nocapture` prints it): every plan the planner returns is decided
+/// by the game within the budget and agrees with the native checker; every instance without
+/// a plan has its search space exhausted (a proof, not a limit). Release only: planning and
+/// solving the family take seconds there, minutes in a debug build.
 #[test]
 #[cfg_attr(debug_assertions, ignore = "release only")]
-fn rover_subset_agrees() {
-    for name in [
-        "p1-w1-f0",
-        "p1-w1-f10",
-        "p2-w2-f10",
-        "p3-w3-f10",
-        "p5-w4-f10",
-    ] {
-        let r = check(name);
-        eprintln!(
-            "{name}: native {:?} game {:?} {:?} in {} µs, {} states",
-            r.native, r.game, r.size, r.game_micros, r.symbolic_states
-        );
-    }
-}
-
-/// The 60-instance table (long: run with `--ignored --nocapture`). Fails on a disagreement;
-/// undecided instances are listed.
-#[test]
-#[ignore = "the whole family (seconds to minutes, with the planner's proofs of infeasibility)"]
 fn rover_family_table() {
     println!("| instance | planner DC | native | game | agree | locations | edges | clocks | bytes | encode µs | native µs | game µs | strategy µs | states |");
     println!("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|");
@@ -102,10 +66,12 @@ fn rover_family_table() {
                 let name = format!("p{n}-w{w}-f{f}");
                 match run(&name, 60, false) {
                     Err(why) => {
+                        assert!(why.contains("exhausted"), "{name}: {why}");
                         no_plan.push(name.clone());
                         println!("| {name} | {why} | | | | | | | | | | | | |")
                     }
                     Ok((dc, r)) => {
+                        assert_eq!(r.native, Some(dc), "{name}: the planner's own DC verdict");
                         if r.agree() {
                             agree += 1;
                         } else if r.game == Verdict::Unknown {
@@ -129,4 +95,13 @@ fn rover_family_table() {
         no_plan.len()
     );
     assert!(disagree.is_empty(), "disagreements: {disagree:?}");
+    assert!(
+        undecided.is_empty(),
+        "undecided within the budget: {undecided:?}"
+    );
+    assert_eq!(agree + no_plan.len(), 60);
+    assert!(
+        no_plan.iter().all(|n| n.ends_with("-f20")),
+        "only the 20 s-flexibility instances lack a plan: {no_plan:?}"
+    );
 }
