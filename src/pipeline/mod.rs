@@ -15,7 +15,7 @@
 //! | `dc_native` | RUL⁻ on the plan's STNU, standard semantics, with the conflict when not DC | — |
 //! | `dc_game` | the plan as a timed game ([`crate::encode`]) solved by [`tga::game`] under `game_timeout` / `max_states` | the routes *disagree* (1: a bug) |
 //! | `optimal` | with [`PipelineOptions::optimal`] and a winning game: the least worst-case duration | — |
-//! | `controller` | the game's winning strategy ([`crate::exec::Controller::from_strategy`]) when the game won, else the STNU dispatcher ([`crate::exec::Controller::from_plan`]) | native verdict not DC (1) |
+//! | `controller` | the game's winning strategy of `dc_game` ([`crate::exec::Controller::from_solved_game`], no second solve) when the game won, else the STNU dispatcher ([`crate::exec::Controller::from_plan`]) | native verdict not DC (1) |
 //! | `simulate` | `runs` seeded runs against random nature, plus latest and adversarial nature | a violation (1: a bug) |
 //!
 //! The game route may be *undecided* within its limits (today it is on rover plans): the
@@ -69,7 +69,7 @@ use serde::Serialize;
 use tga::game::{SolveOptions, TimeBound, Verdict};
 
 use crate::encode::{GameNet, ModelSize};
-use crate::exec::{self, Controller, ControllerError, ControllerKind, Nature, SimulationReport};
+use crate::exec::{self, Controller, ControllerKind, Nature, SimulationReport};
 use crate::exit;
 
 /// The format tag of the JSON report.
@@ -600,6 +600,9 @@ fn secs(d: Duration) -> f64 {
 struct Run<'o> {
     report: PipelineReport,
     opts: &'o PipelineOptions,
+    /// The winning game of `dc_game` (its encoding and strategy), kept so that the controller
+    /// stage need not solve it a second time.
+    won: Option<(GameNet, crate::encode::Model, tga::game::Strategy)>,
     started: Instant,
     stage_started: Instant,
 }
@@ -700,6 +703,7 @@ impl Pipeline {
                 artifacts: Artifacts::default(),
             },
             opts: &self.options,
+            won: None,
             started,
             stage_started: started,
         };
@@ -814,7 +818,7 @@ fn back_end(run: &mut Run<'_>, domain: &Domain, problem: &Problem) -> u8 {
         return exit::OK;
     }
 
-    let Some(controller) = controller_stage(run, domain, plan) else {
+    let Some(controller) = controller_stage(run, plan) else {
         return exit::NEGATIVE;
     };
     simulate_stage(run, &controller)
@@ -979,9 +983,9 @@ fn game_stage(run: &mut Run<'_>, domain: &Domain, plan: &Plan, native: bool) -> 
     run.begin();
     let encoded = GameNet::from_plan(plan, domain, Semantics::Standard).and_then(|g| {
         let m = g.to_model()?;
-        Ok((g.scale, m))
+        Ok((g, m))
     });
-    let (scale, model) = match encoded {
+    let (game_net, model) = match encoded {
         Ok(x) => x,
         Err(e) => {
             // An unbounded contingent duration cannot be encoded: nature could wait forever,
@@ -1028,10 +1032,10 @@ fn game_stage(run: &mut Run<'_>, domain: &Domain, plan: &Plan, native: bool) -> 
     // A panic of the solver is a bug to report, not the end of the report.
     let solved = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
         tga::game::solve(&net, &query, &solve_opts)
-            .map(|g| (g.verdict(), g.stats().symbolic_states))
+            .map(|g| (g.verdict(), g.stats().symbolic_states, g.strategy()))
             .map_err(|e| e.to_string())
     }));
-    let (verdict, states) = match solved {
+    let (verdict, states, strategy) = match solved {
         Ok(Ok(x)) => x,
         Ok(Err(e)) => {
             run.report
@@ -1102,9 +1106,12 @@ fn game_stage(run: &mut Run<'_>, domain: &Domain, plan: &Plan, native: bool) -> 
     if status == StageStatus::Bug {
         return false;
     }
+    if let (Verdict::Winning, Some(strategy)) = (verdict, strategy) {
+        run.won = Some((game_net.clone(), model.clone(), strategy));
+    }
     if run.opts.optimal {
         if verdict == Verdict::Winning {
-            optimal_stage(run, &net, &query, &solve_opts, scale);
+            optimal_stage(run, &net, &query, &solve_opts, game_net.scale);
         } else {
             run.skip(
                 Stage::Optimal,
@@ -1182,28 +1189,13 @@ fn optimal_stage(
 
 /// `controller`: the game's winning strategy when the game route won (unless
 /// [`ControllerChoice::Dispatcher`]), else the native route's STNU dispatcher.
-fn controller_stage(run: &mut Run<'_>, domain: &Domain, plan: Plan) -> Option<Controller> {
+fn controller_stage(run: &mut Run<'_>, plan: Plan) -> Option<Controller> {
     run.begin();
-    let game_won = run
-        .report
-        .game_dc
-        .as_ref()
-        .is_some_and(|g| g.verdict == Verdict::Winning);
-    let mut note = String::new();
-    let built = if game_won && run.opts.controller == ControllerChoice::Auto {
-        let opts = SolveOptions {
-            max_states: run.opts.max_states,
-            timeout: run.opts.game_timeout,
-        };
-        match Controller::from_strategy(plan.clone(), domain, &opts) {
-            Ok(c) => Ok((c, "game")),
-            // Solving again under a wall-clock limit may stop short: not a contradiction.
-            Err(ControllerError::NotWinning(Verdict::Unknown)) => {
-                note = "; the strategy was not rebuilt within the game's limits".into();
-                Controller::from_plan(plan).map(|c| (c, "native"))
-            }
-            Err(e) => Err(e),
-        }
+    let won = run.won.take();
+    let built = if let (true, Some((game, model, strategy))) =
+        (run.opts.controller == ControllerChoice::Auto, won)
+    {
+        Controller::from_solved_game(plan, &game, &model, &strategy).map(|c| (c, "game"))
     } else {
         Controller::from_plan(plan).map(|c| (c, "native"))
     };
@@ -1228,7 +1220,7 @@ fn controller_stage(run: &mut Run<'_>, domain: &Domain, plan: Plan) -> Option<Co
                     record.time_points, record.ticks_per_unit
                 ),
                 None => format!(
-                    "STNU dispatcher: {} time points, {} constraints, {} waits, {} ticks per unit{note}",
+                    "STNU dispatcher: {} time points, {} constraints, {} waits, {} ticks per unit",
                     record.time_points, record.constraints, record.waits, record.ticks_per_unit
                 ),
             };
