@@ -96,7 +96,9 @@ pub struct SweepRow {
     pub native_dc_s: Option<f64>,
     /// Game DC check time (Fig. 6).
     pub game_dc_s: Option<f64>,
-    /// Strategy (controller) synthesis time (Fig. 7).
+    /// Strategy (controller) synthesis time (Fig. 7): for the game route, the game solve that
+    /// yields the strategy plus building the controller from it; for the STNU dispatcher,
+    /// building the dispatchable form.
     pub strategy_s: Option<f64>,
     /// Time-optimal strategy synthesis time (Fig. 7).
     pub strategy_optimal_s: Option<f64>,

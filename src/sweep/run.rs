@@ -147,7 +147,19 @@ impl From<(RoverParams, &PipelineReport)> for SweepRow {
         row.planning_s = report.seconds(PipelineStage::Plan);
         row.native_dc_s = report.seconds(PipelineStage::DcNative);
         row.game_dc_s = t.game_solve;
-        row.strategy_s = report.seconds(PipelineStage::Controller);
+        // The strategy of a game-route controller is produced by the game solve; the
+        // controller stage only turns it into controller.json (no second solve).
+        let from_game = report
+            .controller
+            .as_ref()
+            .is_some_and(|c| c.route == "game");
+        row.strategy_s = report.seconds(PipelineStage::Controller).map(|c| {
+            c + if from_game {
+                t.game_solve.unwrap_or(0.0)
+            } else {
+                0.0
+            }
+        });
         row.strategy_optimal_s = report.seconds(PipelineStage::Optimal);
         if let Some(sim) = &report.simulation {
             row.execution = Some(MeanSd {
