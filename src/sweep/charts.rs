@@ -2,6 +2,7 @@
 //! visibility windows, pictures on the x axis, a series per flex), and per instance a Gantt
 //! view of the flexible plan and of its simulated runs.
 
+use plotters::coord::types::RangedCoordf64;
 use plotters::coord::Shift;
 use plotters::element::DashedPathElement;
 use plotters::prelude::*;
@@ -312,29 +313,12 @@ pub(crate) fn gantt(name: &str, plan: &Plan) -> Result<String, SweepError> {
     let n = plan.timelines.len();
     let height = 80 + 46 * n as u32;
     svg(name, (1100, height), |root| {
-        root.fill(&WHITE)?;
         let (lo, hi) = (plan.origin as f64, plan.horizon as f64);
-        let labels: Vec<String> = plan.timelines.iter().map(|t| t.qualified_name()).collect();
-        let mut chart = ChartBuilder::on(root)
-            .caption(
-                format!(
-                    "{name}: flexible plan (upper bar: earliest times, lower bar: latest times)"
-                ),
-                (FONT, 15),
-            )
-            .margin(10)
-            .x_label_area_size(36)
-            .y_label_area_size(230)
-            .build_cartesian_2d(lo..hi, 0.0..n as f64)?;
-        let y_fmt = |y: &f64| row_label(&labels, *y);
-        chart
-            .configure_mesh()
-            .disable_y_mesh()
-            .x_desc("time (s)")
-            .y_labels(2 * n + 1)
-            .y_label_formatter(&y_fmt)
-            .label_style((FONT, 12))
-            .draw()?;
+        let mut chart = timeline_frame(
+            root,
+            plan,
+            format!("{name}: flexible plan (upper bar: earliest times, lower bar: latest times)"),
+        )?;
         for (i, tl) in plan.timelines.iter().enumerate() {
             let base = (n - 1 - i) as f64;
             for t in &tl.tokens {
@@ -390,6 +374,37 @@ pub(crate) fn gantt(name: &str, plan: &Plan) -> Result<String, SweepError> {
     })
 }
 
+type TimelineChart<'a, 'b> =
+    ChartContext<'a, SVGBackend<'b>, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
+
+/// The frame both per-instance charts share: the plan's time span across, one band per
+/// timeline (named on the left) from top to bottom.
+fn timeline_frame<'a, 'b>(
+    root: &'a DrawingArea<SVGBackend<'b>, Shift>,
+    plan: &Plan,
+    caption: String,
+) -> DrawResult<TimelineChart<'a, 'b>> {
+    root.fill(&WHITE)?;
+    let n = plan.timelines.len();
+    let labels: Vec<String> = plan.timelines.iter().map(|t| t.qualified_name()).collect();
+    let mut chart = ChartBuilder::on(root)
+        .caption(caption, (FONT, 15))
+        .margin(10)
+        .x_label_area_size(36)
+        .y_label_area_size(230)
+        .build_cartesian_2d(plan.origin as f64..plan.horizon as f64, 0.0..n as f64)?;
+    let y_fmt = |y: &f64| row_label(&labels, *y);
+    chart
+        .configure_mesh()
+        .disable_y_mesh()
+        .x_desc("time (s)")
+        .y_labels(2 * n + 1)
+        .y_label_formatter(&y_fmt)
+        .label_style((FONT, 12))
+        .draw()?;
+    Ok(chart)
+}
+
 fn row_label(labels: &[String], y: f64) -> String {
     let n = labels.len();
     let frac = y - y.floor();
@@ -415,30 +430,15 @@ pub(crate) fn traces(
     let n = plan.timelines.len();
     let height = 80 + 60 * n as u32;
     svg(name, (1100, height), |root| {
-        root.fill(&WHITE)?;
         let (lo, hi) = (plan.origin as f64, plan.horizon as f64);
-        let labels: Vec<String> = plan.timelines.iter().map(|t| t.qualified_name()).collect();
-        let mut chart = ChartBuilder::on(root)
-            .caption(
-                format!(
-                    "{name}: {} simulated runs of the {what} controller (one strip per run)",
-                    traces.len()
-                ),
-                (FONT, 15),
-            )
-            .margin(10)
-            .x_label_area_size(36)
-            .y_label_area_size(230)
-            .build_cartesian_2d(lo..hi, 0.0..n as f64)?;
-        let y_fmt = |y: &f64| row_label(&labels, *y);
-        chart
-            .configure_mesh()
-            .disable_y_mesh()
-            .x_desc("time (s)")
-            .y_labels(2 * n + 1)
-            .y_label_formatter(&y_fmt)
-            .label_style((FONT, 12))
-            .draw()?;
+        let mut chart = timeline_frame(
+            root,
+            plan,
+            format!(
+                "{name}: {} simulated runs of the {what} controller (one strip per run)",
+                traces.len()
+            ),
+        )?;
         let runs = traces.len().max(1) as f64;
         let mut first = 0usize;
         for (i, tl) in plan.timelines.iter().enumerate() {
