@@ -38,7 +38,7 @@ fn production_cell_bench(c: &mut Criterion) {
 }
 
 /// (automata, tokens per automaton) of the plan-shaped games.
-const PLAN_SIZES: [(usize, usize); 5] = [(2, 10), (3, 3), (3, 6), (5, 1), (5, 2)];
+const PLAN_SIZES: [(usize, usize); 6] = [(2, 10), (3, 3), (3, 6), (5, 1), (5, 2), (5, 5)];
 
 fn plan_bench(c: &mut Criterion) {
     let mut g = c.benchmark_group("game/plan");
