@@ -390,3 +390,35 @@ fn a_non_dc_plan_is_refused_by_both_routes() {
     assert!(r.errors.is_empty() && r.controller.is_none());
     assert!(render_text(&r).contains("conflict cycle (value"));
 }
+
+#[test]
+fn stage_observer_sees_every_stage_that_runs_in_order() {
+    let (d, p) = rover("p1-w1-f10");
+    let read = |path: &PathBuf| {
+        SourceFile::new(
+            path.display().to_string(),
+            std::fs::read_to_string(path).unwrap(),
+        )
+    };
+    let (d, p) = (read(&d), read(&p));
+    let opts = PipelineOptions {
+        optimal: true,
+        ..quick()
+    };
+    let seen = std::cell::RefCell::new(Vec::new());
+    let observed =
+        Pipeline::new(opts.clone()).run_sources_observed(&d, &p, &|s| seen.borrow_mut().push(s));
+    let ran: Vec<Stage> = observed
+        .stages
+        .iter()
+        .filter(|s| s.status != StageStatus::Skipped)
+        .map(|s| s.stage)
+        .collect();
+    assert_eq!(*seen.borrow(), ran);
+    assert!(ran.contains(&Stage::Optimal) && ran.contains(&Stage::Simulate));
+    // Observing changes nothing in the report.
+    assert_eq!(
+        without_timings(&observed),
+        without_timings(&Pipeline::new(opts).run_sources(&d, &p))
+    );
+}

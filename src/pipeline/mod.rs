@@ -603,12 +603,17 @@ struct Run<'o> {
     /// The winning game of `dc_game` (its encoding and strategy), kept so that the controller
     /// stage need not solve it a second time.
     won: Option<(GameNet, crate::encode::Model, tga::game::Strategy)>,
+    /// Told each stage as it begins (progress displays).
+    on_stage: Option<&'o dyn Fn(Stage)>,
     started: Instant,
     stage_started: Instant,
 }
 
 impl<'o> Run<'o> {
-    fn begin(&mut self) {
+    fn begin(&mut self, stage: Stage) {
+        if let Some(f) = self.on_stage {
+            f(stage);
+        }
         self.stage_started = Instant::now();
     }
 
@@ -671,16 +676,36 @@ impl Pipeline {
         let started = Instant::now();
         let d = read(domain)?;
         let p = read(problem)?;
-        Ok(self.run_from(&d, &p, started))
+        Ok(self.run_from(&d, &p, started, None))
     }
 
     /// Runs the pipeline on texts held in memory (`SourceFile::new(name, text)`; the names
     /// appear in diagnostics).
     pub fn run_sources(&self, domain: &SourceFile, problem: &SourceFile) -> PipelineReport {
-        self.run_from(domain, problem, Instant::now())
+        self.run_from(domain, problem, Instant::now(), None)
     }
 
-    fn run_from(&self, d: &SourceFile, p: &SourceFile, started: Instant) -> PipelineReport {
+    /// [`Pipeline::run_sources`], telling `on_stage` each stage as it begins (for a progress
+    /// display; the report is the same).
+    pub fn run_sources_observed(
+        &self,
+        domain: &SourceFile,
+        problem: &SourceFile,
+        on_stage: &dyn Fn(Stage),
+    ) -> PipelineReport {
+        self.run_from(domain, problem, Instant::now(), Some(on_stage))
+    }
+
+    fn run_from<'o>(
+        &'o self,
+        d: &SourceFile,
+        p: &SourceFile,
+        started: Instant,
+        on_stage: Option<&'o dyn Fn(Stage)>,
+    ) -> PipelineReport {
+        if let Some(f) = on_stage {
+            f(Stage::Parse);
+        }
         let mut run = Run {
             report: PipelineReport {
                 format: FORMAT,
@@ -704,6 +729,7 @@ impl Pipeline {
             },
             opts: &self.options,
             won: None,
+            on_stage,
             started,
             stage_started: started,
         };
@@ -734,7 +760,7 @@ fn front_end(run: &mut Run<'_>, d: &SourceFile, p: &SourceFile) -> Option<(Domai
         return None;
     }
     run.end(Stage::Parse, StageStatus::Ok, "syntax ok".into());
-    run.begin();
+    run.begin(Stage::Check);
     let a = analyze(&d.text, Some(&p.text));
     run.diagnostics(&a.diagnostics.domain, d);
     run.diagnostics(&a.diagnostics.problem, p);
@@ -772,7 +798,7 @@ fn back_end(run: &mut Run<'_>, domain: &Domain, problem: &Problem) -> u8 {
         return exit::OK;
     }
 
-    run.begin();
+    run.begin(Stage::Verify);
     let validation = validate(domain, problem, &plan);
     let valid = validation.is_valid();
     let n = validation.violations.len();
@@ -825,7 +851,7 @@ fn back_end(run: &mut Run<'_>, domain: &Domain, problem: &Problem) -> u8 {
 }
 
 fn plan_stage(run: &mut Run<'_>, domain: &Domain, problem: &Problem) -> Option<Plan> {
-    run.begin();
+    run.begin(Stage::Plan);
     let opts = search::Options {
         seed: run.opts.seed,
         time_limit: run.opts.plan_timeout,
@@ -922,7 +948,7 @@ fn plan_stage(run: &mut Run<'_>, domain: &Domain, problem: &Problem) -> Option<P
 
 /// `dc_native`: the verdict, or the exit code when the network cannot be checked.
 fn native_stage(run: &mut Run<'_>, plan: &Plan) -> Result<bool, u8> {
-    run.begin();
+    run.begin(Stage::DcNative);
     let stnu = match plan.to_stnu() {
         Ok(s) => s,
         Err(e) => {
@@ -980,7 +1006,7 @@ fn native_stage(run: &mut Run<'_>, plan: &Plan) -> Result<bool, u8> {
 
 /// `dc_game` (and `optimal`): false when the routes disagree or the model is rejected (a bug).
 fn game_stage(run: &mut Run<'_>, domain: &Domain, plan: &Plan, native: bool) -> bool {
-    run.begin();
+    run.begin(Stage::DcGame);
     let encoded = GameNet::from_plan(plan, domain, Semantics::Standard).and_then(|g| {
         let m = g.to_model()?;
         Ok((g, m))
@@ -1146,7 +1172,7 @@ fn optimal_stage(
     opts: &SolveOptions,
     scale: i64,
 ) {
-    run.begin();
+    run.begin(Stage::Optimal);
     let solved = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
         tga::game::solve_time_optimal(net, query, opts)
             .map(|r| (r.verdict, r.optimal))
@@ -1190,7 +1216,7 @@ fn optimal_stage(
 /// `controller`: the game's winning strategy when the game route won (unless
 /// [`ControllerChoice::Dispatcher`]), else the native route's STNU dispatcher.
 fn controller_stage(run: &mut Run<'_>, plan: Plan) -> Option<Controller> {
-    run.begin();
+    run.begin(Stage::Controller);
     let won = run.won.take();
     let built = if let (true, Some((game, model, strategy))) =
         (run.opts.controller == ControllerChoice::Auto, won)
@@ -1240,7 +1266,7 @@ fn controller_stage(run: &mut Run<'_>, plan: Plan) -> Option<Controller> {
 }
 
 fn simulate_stage(run: &mut Run<'_>, c: &Controller) -> u8 {
-    run.begin();
+    run.begin(Stage::Simulate);
     let (runs, seed) = (run.opts.runs, run.opts.sim_seed);
     let random = exec::simulate(c, Nature::Random, runs, seed);
     let latest = exec::simulate(c, Nature::Latest, 1, seed);

@@ -254,8 +254,7 @@ pub fn run_instance(
     let inst = crate::rover::generate(params).map_err(|e| e.to_string())?;
     let d = SourceFile::new(format!("{}/{DOMAIN_FILE}", inst.name), inst.domain_text);
     let p = SourceFile::new(format!("{}/{PROBLEM_FILE}", inst.name), inst.problem_text);
-    stage.enter("pipeline");
-    let report = pipeline.run_sources(&d, &p);
+    let report = pipeline.run_sources_observed(&d, &p, &|s| stage.enter(s.name()));
     stage.enter("replay runs");
     let row = SweepRow::from((params, &report));
     let detail = InstanceDetail::of(&report)?;
