@@ -23,8 +23,9 @@
 use std::time::Instant;
 
 use domain_lang::model::Domain;
-use planner::plan::Plan;
+use planner::plan::{Plan, RequirementLink, TimePointId};
 use planner::temporal::{is_dc, Algorithm, Stnu};
+use planner::time::Interval;
 use tga::game::{solve, solve_time_optimal, SolveOptions, TimeBound, Verdict};
 use tga::model::Network;
 
@@ -196,4 +197,70 @@ pub fn validate_plan(
         optimal: opt,
         optimal_micros,
     })
+}
+
+/// `plan` with its makespan bounded by `deadline`: the last token of every planned timeline
+/// starts at most `deadline` after the origin (the plan duration that `keen::exec` measures:
+/// each last token then holds until the horizon). A controller of the result is a controller
+/// of `plan` that also guarantees that duration, whatever nature does.
+pub fn with_makespan_deadline(plan: &Plan, deadline: i64) -> Plan {
+    let mut bounded = plan.clone();
+    let lasts = plan
+        .timelines
+        .iter()
+        .filter(|t| !t.external)
+        .filter_map(|t| t.tokens.last())
+        .map(|t| t.start);
+    for start in lasts {
+        bounded.network.requirements.push(RequirementLink {
+            from: TimePointId::ORIGIN,
+            to: start,
+            bounds: Interval::new(0, deadline),
+        });
+    }
+    bounded
+}
+
+/// Largest makespan deadline the search tries (plan units).
+const MAX_DEADLINE: i64 = 1 << 40;
+
+/// The time-optimal worst-case makespan by the native route: the least integer `D` for which
+/// [`with_makespan_deadline`]`(plan, D)` is dynamically controllable in `semantics` (DC is
+/// monotone in `D`, so an exponential then a binary search finds it with a few dozen native
+/// checks). `None` when `plan` itself is not DC (or not an STNU). The game route gives the
+/// same value independently: its game is winning at `D` and losing at `D − 1`
+/// (`tests/vv_rover.rs` checks it).
+pub fn optimal_makespan(plan: &Plan, semantics: Semantics) -> Result<Option<i64>, VvError> {
+    let dc = |p: &Plan| -> Result<bool, VvError> {
+        match p.to_stnu().map_err(VvError::Native)? {
+            Some(stnu) => native_dc(&stnu, semantics),
+            None => Ok(false),
+        }
+    };
+    if !dc(plan)? {
+        return Ok(None);
+    }
+    let mut hi = 1i64;
+    while !dc(&with_makespan_deadline(plan, hi))? {
+        if hi >= MAX_DEADLINE {
+            return Err(VvError::Native(format!(
+                "no makespan deadline up to {MAX_DEADLINE} is controllable although the plan is DC"
+            )));
+        }
+        hi *= 2;
+    }
+    // Invariant: `hi` is controllable, `lo` is not (or is the least candidate).
+    let mut lo = if hi == 1 { 0 } else { hi / 2 };
+    if lo == 0 && dc(&with_makespan_deadline(plan, 0))? {
+        return Ok(Some(0));
+    }
+    while hi - lo > 1 {
+        let mid = lo + (hi - lo) / 2;
+        if dc(&with_makespan_deadline(plan, mid))? {
+            hi = mid;
+        } else {
+            lo = mid;
+        }
+    }
+    Ok(Some(hi))
 }

@@ -105,3 +105,72 @@ fn rover_family_table() {
         "only the 20 s-flexibility instances lack a plan: {no_plan:?}"
     );
 }
+
+/// Time-optimal makespan by two independent routes: the native checker's least controllable
+/// deadline `D` (binary search) must be exactly where the game flips, winning at `D` and
+/// losing at `D − 1`; the dispatcher of the deadline-bounded plan then never runs longer
+/// than `D` against any nature mode, with zero violations.
+#[test]
+#[cfg_attr(debug_assertions, ignore = "release only")]
+fn optimal_makespan_agrees_with_the_game_and_bounds_every_run() {
+    use keen::exec::{simulate, Controller, Nature};
+    use keen::vv::{optimal_makespan, with_makespan_deadline};
+    for name in ["p1-w1-f0", "p1-w1-f10", "p2-w2-f10", "p3-w2-f10"] {
+        let dir = rover_dir().join(name);
+        let d = std::fs::read_to_string(dir.join("rover.ddl")).unwrap();
+        let p = std::fs::read_to_string(dir.join("rover.pdl")).unwrap();
+        let (domain, problem) = domain_lang::lower::load(&d, Some(&p)).unwrap();
+        let Outcome::Found { plan, .. } =
+            plan(&domain, &problem.unwrap(), &Options::default()).unwrap()
+        else {
+            panic!("{name}: the planner solves this instance");
+        };
+        let best = optimal_makespan(&plan, Semantics::Standard)
+            .unwrap()
+            .expect("a DC plan has an optimal makespan");
+        assert!(best <= plan.horizon - plan.origin, "{name}: {best}");
+        let solve = SolveOptions {
+            max_states: BUDGET_STATES,
+            timeout: Some(Duration::from_secs(BUDGET_SECS)),
+        };
+        let game = |deadline| {
+            validate_plan(
+                &with_makespan_deadline(&plan, deadline),
+                &domain,
+                Semantics::Standard,
+                false,
+                &solve,
+            )
+            .unwrap()
+        };
+        let at = game(best);
+        assert_eq!(
+            (at.native, at.game),
+            (Some(true), Verdict::Winning),
+            "{name}: at {best}"
+        );
+        let below = game(best - 1);
+        assert_eq!(
+            (below.native, below.game),
+            (Some(false), Verdict::Losing),
+            "{name}: at {}",
+            best - 1
+        );
+        let c = Controller::from_plan(with_makespan_deadline(&plan, best)).unwrap();
+        for nature in [
+            Nature::Random,
+            Nature::Earliest,
+            Nature::Latest,
+            Nature::Adversarial,
+        ] {
+            let r = simulate(&c, nature, 200, 7);
+            assert_eq!(r.violations, 0, "{name} {nature:?}");
+            assert!(
+                r.max <= best as f64,
+                "{name} {nature:?}: {} > {best}",
+                r.max
+            );
+        }
+        eprintln!("{name}: optimal makespan {best}");
+    }
+}
