@@ -231,10 +231,13 @@ fn a_won_game_gives_the_strategy_controller_and_the_optimal_bound() {
     assert_eq!(code, 0, "{stderr}");
     let v = json(&stdout);
     assert_eq!(v["game_dc"]["verdict"], "winning");
-    assert_eq!(v["optimal"]["worst_case"]["value"], 100);
+    // Done starts once Idle (at least 1) and Moving (5 to 10, nature's) are over: 11 at worst.
+    assert_eq!(v["optimal"]["worst_case"]["value"], 11);
+    assert_eq!(v["optimal"]["agrees"], true);
     assert_eq!(v["controller"]["kind"]["type"], "tga_strategy");
-    assert_eq!(v["controller"]["route"], "game");
+    assert_eq!(v["controller"]["route"], "game, time-optimal");
     assert_eq!(v["simulation"]["violations"], 0);
+    assert!(v["simulation"]["worst_observed"].as_f64().unwrap() <= 11.0);
     let (code, stdout, _) = plan(d, p, &["--controller", "dispatcher", "--format", "json"]);
     assert_eq!(code, 0);
     assert_eq!(

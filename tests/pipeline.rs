@@ -301,24 +301,30 @@ fn a_decided_game_agrees_and_gives_the_time_optimal_bound() {
     );
     assert_eq!(r.stage(Stage::DcGame).unwrap().status, StageStatus::Ok);
     let o = r.optimal.as_ref().unwrap();
-    assert_eq!(o.verdict, Verdict::Winning);
-    // The last token ends at the horizon: the goal cannot be forced earlier, and is by then.
+    // The game confirms the native optimum: winning at it, losing one below.
+    assert_eq!(
+        (o.verdict, o.below, o.agrees),
+        (Verdict::Winning, Some(Verdict::Losing), Some(true))
+    );
+    // Idle at least 1, Moving 5 to 10 (nature's): Done can be guaranteed by 11, not by 10.
     let b = o.worst_case.unwrap();
-    assert_eq!((b.value, b.strict), (100, false));
+    assert_eq!((b.value, b.strict), (11, false));
     let sim = r.simulation.as_ref().unwrap();
-    // Idle at least 1, Moving 5 to 10: Done starts in [6, ...], the dispatcher starts early.
+    // The time-optimal controller keeps every run, adversarial ones included, within it.
     assert!(sim.random.min >= 6.0 && sim.violations == 0, "{sim:?}");
+    assert!(sim.worst_observed <= 11.0, "{sim:?}");
     assert!(stages(&r).contains(&Stage::Optimal));
-    // The game won: the controller is its strategy, and it loads back from controller.json.
+    // The game won: the controller is its time-optimal strategy, and it loads back from
+    // controller.json.
     let c = r.controller.as_ref().unwrap();
     assert_eq!(
         (c.kind, c.route.as_str()),
-        (ControllerKind::TgaStrategy, "game")
+        (ControllerKind::TgaStrategy, "game, time-optimal")
     );
     assert!(c.strategy_states.unwrap() > 0 && c.strategy_rules.unwrap() > 0);
     let loaded = Controller::from_json(r.artifacts.controller_json.as_ref().unwrap()).unwrap();
     assert_eq!(loaded.kind(), ControllerKind::TgaStrategy);
-    assert!(render_text(&r).contains("controller: tga_strategy (game route)"));
+    assert!(render_text(&r).contains("controller: tga_strategy (game, time-optimal route)"));
     // On request, the dispatcher instead.
     let r = Pipeline::new(PipelineOptions {
         controller: ControllerChoice::Dispatcher,

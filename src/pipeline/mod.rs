@@ -14,7 +14,7 @@
 //! | `verify` | the independent validator [`planner::validate`] | the plan is rejected (1: a planner bug) |
 //! | `dc_native` | RUL⁻ on the plan's STNU, standard semantics, with the conflict when not DC | — |
 //! | `dc_game` | the plan as a timed game ([`crate::encode`]) solved by [`tga::game`] under `game_timeout` / `max_states` | the routes *disagree* (1: a bug) |
-//! | `optimal` | with [`PipelineOptions::optimal`] and a winning game: the least worst-case duration | — |
+//! | `optimal` | with [`PipelineOptions::optimal`] and a DC plan: the time-optimal makespan `D` (native), confirmed by the game (winning at `D`, losing at `D − 1`), and the controller of the plan bounded by `D` | routes disagree (1) |
 //! | `controller` | the game's winning strategy of `dc_game` ([`crate::exec::Controller::from_solved_game`], no second solve) when the game won, else the STNU dispatcher ([`crate::exec::Controller::from_plan`]) | native verdict not DC (1) |
 //! | `simulate` | `runs` seeded runs against random nature, plus latest and adversarial nature | a violation (1: a bug) |
 //!
@@ -25,8 +25,11 @@
 //! for the dispatcher instead). When both routes decide and disagree, that is a bug in one of
 //! them, reported in [`PipelineReport::errors`] with exit 1.
 //!
-//! With [`PipelineOptions::optimal`] the report gives the game's time-optimal bound; the
-//! controller written is the plain winning strategy (no time-optimal controller kind yet).
+//! With [`PipelineOptions::optimal`] the controller written and simulated is the time-optimal
+//! one: the plan's makespan (the start of every planned timeline's last token) is bounded by
+//! its least controllable value `D` ([`crate::vv::with_makespan_deadline`]), and the
+//! controller of that bounded plan (the game's strategy, or the STNU dispatcher) guarantees
+//! `D` against every nature.
 //!
 //! # Exit codes ([`crate::exit`])
 //! 0: the last stage asked for succeeded (by default: plan found and controller synthesized);
@@ -69,7 +72,7 @@ use serde::Serialize;
 use tga::game::{SolveOptions, TimeBound, Verdict};
 
 use crate::encode::{GameNet, ModelSize};
-use crate::exec::{self, Controller, ControllerKind, Nature, SimulationReport};
+use crate::exec::{self, Controller, ControllerError, ControllerKind, Nature, SimulationReport};
 use crate::exit;
 
 /// The format tag of the JSON report.
@@ -110,8 +113,12 @@ pub struct PipelineOptions {
     /// Limit on symbolic states of one game solve (the default, 20,000, is a few seconds on
     /// the largest rover plans).
     pub max_states: usize,
-    /// Also search the time-optimal strategy when the game is winning.
+    /// Search the time-optimal makespan and make the controller the time-optimal one.
     pub optimal: bool,
+    /// With `optimal`: also solve the game one unit below the optimum, which must be losing
+    /// (the game's confirmation that no smaller makespan can be guaranteed). Losing games are
+    /// the solver's hardest; a benchmark may skip this cross-check.
+    pub optimal_cross_check: bool,
     /// Simulated runs against random nature (the same number again against the adversary).
     pub runs: usize,
     /// Seed of the simulations.
@@ -152,6 +159,7 @@ impl Default for PipelineOptions {
             game_timeout: Some(Duration::from_secs(10)),
             max_states: 20_000,
             optimal: false,
+            optimal_cross_check: true,
             runs: 20,
             sim_seed: 1,
             only: None,
@@ -377,13 +385,17 @@ pub struct GameDcRecord {
 /// The time-optimal search.
 #[derive(Clone, Debug, Serialize)]
 pub struct OptimalRecord {
-    /// Its verdict (`unknown` when a limit stopped it).
+    /// The game's verdict on the plan bounded by the optimal makespan (`unknown` when a limit
+    /// stopped it): winning when the routes agree.
     pub verdict: Verdict,
-    /// The least time, in plan units (rounded up from the game's grid), by which the
-    /// controller can force the game's goal against every nature: every lane has executed its
-    /// last point, the end of each timeline's last token included. For a plan whose last
-    /// tokens end at the horizon this is the horizon; it is not the simulator's duration (the
-    /// start of the last tokens).
+    /// The game's verdict one unit below the optimum: losing when the routes agree (`None`
+    /// when [`PipelineOptions::optimal_cross_check`] is off).
+    pub below: Option<Verdict>,
+    /// Whether the game confirms the native optimum (`None` when a game is undecided).
+    pub agrees: Option<bool>,
+    /// The time-optimal worst-case makespan, plan units: the least `D` such that a controller
+    /// guarantees, against every nature, that the last token of every planned timeline starts
+    /// by `D` (the plan duration the simulator measures). Found by the native checker.
     pub worst_case: Option<TimeBound>,
     /// The same bound exactly, in game ticks (`scale` per plan unit).
     pub worst_case_ticks: Option<TimeBound>,
@@ -603,6 +615,9 @@ struct Run<'o> {
     /// The winning game of `dc_game` (its encoding and strategy), kept so that the controller
     /// stage need not solve it a second time.
     won: Option<(GameNet, crate::encode::Model, tga::game::Strategy)>,
+    /// The time-optimal controller of the `optimal` stage and its route, which replaces the
+    /// plain one.
+    optimal_controller: Option<(Controller, &'static str)>,
     /// Told each stage as it begins (progress displays).
     on_stage: Option<&'o dyn Fn(Stage)>,
     started: Instant,
@@ -729,6 +744,7 @@ impl Pipeline {
             },
             opts: &self.options,
             won: None,
+            optimal_controller: None,
             on_stage,
             started,
             stage_started: started,
@@ -1136,13 +1152,10 @@ fn game_stage(run: &mut Run<'_>, domain: &Domain, plan: &Plan, native: bool) -> 
         run.won = Some((game_net.clone(), model.clone(), strategy));
     }
     if run.opts.optimal {
-        if verdict == Verdict::Winning {
-            optimal_stage(run, &net, &query, &solve_opts, game_net.scale);
+        if native {
+            optimal_stage(run, domain, plan, game_net.scale);
         } else {
-            run.skip(
-                Stage::Optimal,
-                "the game route gave no winning strategy: no time-optimal controller",
-            );
+            run.skip(Stage::Optimal, "not DC: no time-optimal controller");
         }
     }
     true
@@ -1165,51 +1178,129 @@ fn panic_message(p: &(dyn std::any::Any + Send)) -> String {
         .unwrap_or_else(|| "(no message)".into())
 }
 
-fn optimal_stage(
-    run: &mut Run<'_>,
-    net: &tga::model::Network,
-    query: &tga::query::Query,
-    opts: &SolveOptions,
-    scale: i64,
-) {
+/// `optimal`: the time-optimal makespan `D` by the native route
+/// ([`crate::vv::optimal_makespan`]), cross-checked by the game (winning at `D`, losing at
+/// `D − 1`), and the time-optimal controller: the controller of the plan bounded by `D`
+/// ([`crate::vv::with_makespan_deadline`]), the game's strategy when it won, else the STNU
+/// dispatcher.
+fn optimal_stage(run: &mut Run<'_>, domain: &Domain, plan: &Plan, scale: i64) {
     run.begin(Stage::Optimal);
-    let solved = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
-        tga::game::solve_time_optimal(net, query, opts)
-            .map(|r| (r.verdict, r.optimal))
-            .map_err(|e| e.to_string())
-    }))
-    .unwrap_or_else(|p| Err(format!("panicked: {}", panic_message(p.as_ref()))));
-    let record = match solved {
-        Ok((verdict, optimal)) => OptimalRecord {
-            verdict,
-            // Game units back to plan units, rounding up: the bound stays sound.
-            worst_case: optimal.map(|b| TimeBound {
-                value: b.value.div_euclid(scale) + i64::from(b.value.rem_euclid(scale) != 0),
-                strict: b.strict && b.value.rem_euclid(scale) == 0,
-            }),
-            worst_case_ticks: optimal,
-            scale,
-        },
+    let best = match crate::vv::optimal_makespan(plan, Semantics::Standard) {
+        Ok(Some(d)) => d,
+        Ok(None) => {
+            run.end(
+                Stage::Optimal,
+                StageStatus::Negative,
+                "not DC: no time-optimal controller".into(),
+            );
+            return;
+        }
         Err(e) => {
             run.report
                 .errors
                 .push(format!("BUG: the time-optimal search failed: {e}"));
+            run.end(Stage::Optimal, StageStatus::Bug, e.to_string());
+            return;
+        }
+    };
+    let solve = SolveOptions {
+        max_states: run.opts.max_states,
+        timeout: run.opts.game_timeout,
+    };
+    let bounded = crate::vv::with_makespan_deadline(plan, best);
+    let tighter = crate::vv::with_makespan_deadline(plan, best - 1);
+    // A panic of the solver is a bug to report, not the end of the report.
+    let games = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+        let at = Controller::from_strategy(bounded.clone(), domain, &solve);
+        let below = if run.opts.optimal_cross_check {
+            crate::vv::validate_plan(&tighter, domain, Semantics::Standard, false, &solve)
+                .map(|r| Some(r.game))
+                .map_err(|e| e.to_string())
+        } else {
+            Ok(None)
+        };
+        (at, below)
+    }))
+    .map_err(|p| format!("panicked: {}", panic_message(p.as_ref())));
+    let (at, below) = match games {
+        Ok((at, Ok(below))) => (at, below),
+        Ok((_, Err(e))) | Err(e) => {
+            run.report
+                .errors
+                .push(format!("BUG: the time-optimal game failed: {e}"));
             run.end(Stage::Optimal, StageStatus::Bug, e);
             return;
         }
     };
-    let (status, summary) = match (&record.worst_case, record.verdict) {
-        (Some(b), _) => (
-            StageStatus::Ok,
-            format!("time-optimal: the game's goal is forced by time {b}"),
-        ),
-        (None, Verdict::Unknown) => (
-            StageStatus::Limit,
-            "time-optimal search: unknown within limits".to_string(),
-        ),
-        (None, v) => (StageStatus::Negative, format!("time-optimal search: {v:?}")),
+    let (verdict, strategy) = match at {
+        Ok(c) => (Verdict::Winning, Some(c)),
+        Err(ControllerError::NotWinning(v)) => (v, None),
+        Err(e) => {
+            run.report
+                .errors
+                .push(format!("BUG: the time-optimal game failed: {e}"));
+            run.end(Stage::Optimal, StageStatus::Bug, e.to_string());
+            return;
+        }
     };
-    run.report.optimal = Some(record);
+    let agrees = match (verdict, below) {
+        (Verdict::Unknown, _) | (_, Some(Verdict::Unknown)) => None,
+        (at, below) => Some(at == Verdict::Winning && below.map_or(true, |b| b == Verdict::Losing)),
+    };
+    let controller = match strategy {
+        Some(c) if run.opts.controller == ControllerChoice::Auto => Ok((c, "game, time-optimal")),
+        _ => Controller::from_plan(bounded).map(|c| (c, "native, time-optimal")),
+    };
+    match controller {
+        Ok(c) => run.optimal_controller = Some(c),
+        Err(e) => {
+            run.report.errors.push(format!(
+                "BUG: the makespan-bounded plan is DC but its controller cannot be built: {e}"
+            ));
+            run.end(Stage::Optimal, StageStatus::Bug, e.to_string());
+            return;
+        }
+    }
+    let (status, summary) = match agrees {
+        Some(true) => (
+            StageStatus::Ok,
+            match below {
+                Some(_) => format!(
+                    "time-optimal makespan {best} (native; the game wins at {best} and loses at {})",
+                    best - 1
+                ),
+                None => format!("time-optimal makespan {best} (native; the game wins at {best})"),
+            },
+        ),
+        None => (
+            StageStatus::Limit,
+            format!("time-optimal makespan {best} (native; the game undecided within limits)"),
+        ),
+        Some(false) => {
+            run.report.errors.push(format!(
+                "BUG: the time-optimal routes disagree: native makespan {best}, game {verdict:?} at {best} and {below:?} at {}",
+                best - 1
+            ));
+            (
+                StageStatus::Bug,
+                format!("time-optimal makespan {best}: the game DISAGREES ({verdict:?} at {best}, {below:?} below)"),
+            )
+        }
+    };
+    run.report.optimal = Some(OptimalRecord {
+        verdict,
+        below,
+        agrees,
+        worst_case: Some(TimeBound {
+            value: best,
+            strict: false,
+        }),
+        worst_case_ticks: Some(TimeBound {
+            value: best * scale,
+            strict: false,
+        }),
+        scale,
+    });
     run.end(Stage::Optimal, status, summary);
 }
 
@@ -1218,7 +1309,9 @@ fn optimal_stage(
 fn controller_stage(run: &mut Run<'_>, plan: Plan) -> Option<Controller> {
     run.begin(Stage::Controller);
     let won = run.won.take();
-    let built = if let (true, Some((game, model, strategy))) =
+    let built = if let Some(optimal) = run.optimal_controller.take() {
+        Ok(optimal)
+    } else if let (true, Some((game, model, strategy))) =
         (run.opts.controller == ControllerChoice::Auto, won)
     {
         Controller::from_solved_game(plan, &game, &model, &strategy).map(|c| (c, "game"))

@@ -110,14 +110,15 @@ fn verdicts(r: &PipelineReport) -> Vec<String> {
         });
     }
     if let Some(o) = &r.optimal {
-        out.push(match (o.worst_case, o.worst_case_ticks) {
-            (Some(b), Some(t)) => format!(
-                "time-optimal (game): every timeline's last token ended by time {b} (exactly {} {:.3}; {})",
-                if t.strict { "<" } else { "<=" },
-                t.value as f64 / o.scale as f64,
+        out.push(match o.worst_case {
+            Some(b) => format!(
+                "time-optimal makespan: every planned timeline's last token starts at time {b} against every nature (native; game {:?} at it{}{}; {})",
+                o.verdict,
+                o.below.map_or(String::new(), |v| format!(", {v:?} one below")),
+                if o.agrees == Some(false) { " — DISAGREES" } else { "" },
                 time(r.seconds(Stage::Optimal))
             ),
-            _ => format!("time-optimal (game): {:?}", o.verdict),
+            None => format!("time-optimal makespan: {:?}", o.verdict),
         });
     }
     if let Some(c) = &r.controller {

@@ -106,9 +106,8 @@ pub struct SweepRow {
     pub execution: Option<MeanSd>,
     /// Simulated plan duration of the time-optimal controller (Fig. 8b).
     pub execution_optimal: Option<MeanSd>,
-    /// The time by which the time-optimal game strategy forces the game's goal, seconds (the
-    /// pipeline's `OptimalRecord::worst_case`). The plan automata reach their goal at the
-    /// horizon, so this is a bound of the game, not a simulated duration.
+    /// The time-optimal worst-case makespan, seconds (the pipeline's
+    /// `OptimalRecord::worst_case`): the time-optimal controller's runs never exceed it.
     pub optimal_goal_bound: Option<f64>,
     /// Simulated runs that broke the plan (plain and optimal together).
     pub violations: Option<usize>,

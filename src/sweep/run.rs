@@ -160,7 +160,6 @@ impl From<(RoverParams, &PipelineReport)> for SweepRow {
                 0.0
             }
         });
-        row.strategy_optimal_s = report.seconds(PipelineStage::Optimal);
         if let Some(sim) = &report.simulation {
             row.execution = Some(MeanSd {
                 mean: sim.random.mean,
@@ -168,13 +167,37 @@ impl From<(RoverParams, &PipelineReport)> for SweepRow {
             });
             row.violations = Some(sim.violations);
         }
-        row.optimal_goal_bound = report
+
+        row.total_s = t.total;
+        row
+    }
+}
+
+impl SweepRow {
+    /// Fills the time-optimal measures from the pipeline run with
+    /// [`PipelineOptions::optimal`]: the time to the optimal controller (the `optimal` stage,
+    /// whose games yield it, and the controller stage), its simulated durations, and the
+    /// makespan it guarantees.
+    pub fn add_optimal(&mut self, optimal: &PipelineReport) {
+        if !optimal.errors.is_empty() {
+            self.status = Status::Error;
+            self.detail = format!("time-optimal: {}", optimal.errors.join("; "));
+        }
+        self.strategy_optimal_s = optimal
+            .seconds(PipelineStage::Optimal)
+            .map(|o| o + optimal.seconds(PipelineStage::Controller).unwrap_or(0.0));
+        if let Some(sim) = &optimal.simulation {
+            self.execution_optimal = Some(MeanSd {
+                mean: sim.random.mean,
+                sd: sim.random.sd,
+            });
+            self.violations = Some(self.violations.unwrap_or(0) + sim.violations);
+        }
+        self.optimal_goal_bound = optimal
             .optimal
             .as_ref()
             .and_then(|o| o.worst_case)
             .map(|b| b.value as f64);
-        row.total_s = t.total;
-        row
     }
 }
 
@@ -237,7 +260,7 @@ pub fn pipeline_options(opts: &SweepOptions) -> PipelineOptions {
         node_limit: Some(opts.max_nodes),
         game_timeout: Some(opts.game_timeout),
         max_states: opts.max_states,
-        optimal: true,
+        optimal: false,
         runs: opts.runs,
         sim_seed: opts.seed,
         ..PipelineOptions::default()
@@ -255,8 +278,21 @@ pub fn run_instance(
     let d = SourceFile::new(format!("{}/{DOMAIN_FILE}", inst.name), inst.domain_text);
     let p = SourceFile::new(format!("{}/{PROBLEM_FILE}", inst.name), inst.problem_text);
     let report = pipeline.run_sources_observed(&d, &p, &|s| stage.enter(s.name()));
+    let mut row = SweepRow::from((params, &report));
+    if row.status == Status::Controller {
+        // The time-optimal controller is a second run of the pipeline: its controller and its
+        // simulated runs replace the plain ones (Fig. 7 and 8b).
+        // The game one unit below the optimum is skipped: the tests cross-check it, and
+        // losing games are the solver's most expensive (about 200 MB for 5 pictures).
+        let optimal = Pipeline::new(PipelineOptions {
+            optimal: true,
+            optimal_cross_check: false,
+            ..pipeline.options().clone()
+        })
+        .run_sources_observed(&d, &p, &|s| stage.enter(s.name()));
+        row.add_optimal(&optimal);
+    }
     stage.enter("replay runs");
-    let row = SweepRow::from((params, &report));
     let detail = InstanceDetail::of(&report)?;
     Ok(InstanceOutcome { row, detail })
 }

@@ -287,7 +287,7 @@ pub(crate) fn figure_tables(rows: &[SweepRow]) -> Vec<(usize, String, Table)> {
         ),
         (
             4,
-            "(b) time-optimal controller. Cell: simulated plan duration in seconds, mean ± standard deviation over the runs. No time-optimal controller is executable yet (the pipeline's controller is the plain winning strategy), so where the time-optimal search succeeded the cell shows `≤ W`: the time by which its strategy forces the game's goal. The plan automata reach their goal at the horizon, so W is a bound of the game, not a plan duration.".into(),
+            "(b) time-optimal controller (the controller of the plan bounded by its least controllable makespan W). Cell: simulated plan duration in seconds, mean ± standard deviation over the runs; `≤ W` where no run was simulated.".into(),
             Table::of(rows, |r| {
                 r.execution_optimal
                     .map(mean_sd)
