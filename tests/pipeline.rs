@@ -428,3 +428,39 @@ fn stage_observer_sees_every_stage_that_runs_in_order() {
         without_timings(&Pipeline::new(opts).run_sources(&d, &p))
     );
 }
+
+/// A plan whose only token starts at the origin has makespan 0: nothing below it to refute,
+/// and no false alarm.
+#[test]
+fn a_zero_makespan_is_optimal_without_a_game_below_it() {
+    let d = "DOMAIN ONE {
+	TEMPORAL_MODULE temporal_module = [0, 100], 100;
+	COMP_TYPE SingletonStateVariable ArmType (Idle(), Done())
+	{
+		VALUE Idle() [1, +INF] MEETS { Done(); }
+		VALUE Done() [1, +INF] MEETS { Idle(); }
+	}
+	COMPONENT Arm {FLEXIBLE arm(primitive)} : ArmType;
+}
+";
+    let p = "PROBLEM ONE_P (DOMAIN ONE) {
+	a0 <fact> Arm.arm.Idle() AT [0, 0] [100, +INF] [100, +INF];
+}
+";
+    let r = Pipeline::new(PipelineOptions {
+        optimal: true,
+        ..quick()
+    })
+    .run_sources(
+        &SourceFile::new("one.ddl", d.to_string()),
+        &SourceFile::new("one.pdl", p.to_string()),
+    );
+    assert_eq!(r.exit_code(), 0, "{}", render_text(&r));
+    let o = r.optimal.as_ref().unwrap();
+    assert_eq!(o.worst_case.unwrap().value, 0);
+    assert_eq!(
+        (o.verdict, o.below, o.agrees),
+        (Verdict::Winning, None, Some(true))
+    );
+    assert!(r.errors.is_empty());
+}

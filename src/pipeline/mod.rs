@@ -1208,11 +1208,12 @@ fn optimal_stage(run: &mut Run<'_>, domain: &Domain, plan: &Plan, scale: i64) {
         timeout: run.opts.game_timeout,
     };
     let bounded = crate::vv::with_makespan_deadline(plan, best);
-    let tighter = crate::vv::with_makespan_deadline(plan, best - 1);
     // A panic of the solver is a bug to report, not the end of the report.
     let games = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
         let at = Controller::from_strategy(bounded.clone(), domain, &solve);
-        let below = if run.opts.optimal_cross_check {
+        // At `D = 0` there is no smaller makespan to refute.
+        let below = if run.opts.optimal_cross_check && best > 0 {
+            let tighter = crate::vv::with_makespan_deadline(plan, best - 1);
             crate::vv::validate_plan(&tighter, domain, Semantics::Standard, false, &solve)
                 .map(|r| Some(r.game))
                 .map_err(|e| e.to_string())
