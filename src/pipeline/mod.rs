@@ -1148,12 +1148,13 @@ fn game_stage(run: &mut Run<'_>, domain: &Domain, plan: &Plan, native: bool) -> 
     if status == StageStatus::Bug {
         return false;
     }
+    let scale = game_net.scale;
     if let (Verdict::Winning, Some(strategy)) = (verdict, strategy) {
-        run.won = Some((game_net.clone(), model.clone(), strategy));
+        run.won = Some((game_net, model, strategy));
     }
     if run.opts.optimal {
         if native {
-            optimal_stage(run, domain, plan, game_net.scale);
+            optimal_stage(run, domain, plan, scale);
         } else {
             run.skip(Stage::Optimal, "not DC: no time-optimal controller");
         }
