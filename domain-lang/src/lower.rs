@@ -1419,7 +1419,7 @@ impl DomainLowerer {
         // typed, so they are marked broken rather than resolved, which keeps later
         // constraints on them from cascading into further errors or indexing past the
         // value's parameters.
-        let mut head_vars: Vec<(&ast::Var, u32)> = Vec::new();
+        let mut head_vars: SmallVec<[Slot; 4]> = SmallVec::new();
         if head.args.len() != arity {
             self.cx.break_args(head);
         }
@@ -1433,18 +1433,19 @@ impl DomainLowerer {
                         ),
                 );
             }
-            if let Some((first, _)) = head_vars.iter().find(|(x, _)| same(&x.text, &a.var.text)) {
+            let slot = Slot::new(&a.var, i);
+            if let Some(first) = find_slot(&head_vars, slot.name) {
                 self.cx.push(
                     Diagnostic::error(
                         "E0206",
                         format!("duplicate parameter variable `{}`", a.var.text),
                         a.var.span,
                     )
-                    .with_secondary(first.span, "first used here"),
+                    .with_secondary(first.var.span, "first used here"),
                 );
                 continue;
             }
-            head_vars.push((&a.var, i as u32));
+            head_vars.push(slot);
         }
         let transitions = decl
             .meets
@@ -1463,12 +1464,7 @@ impl DomainLowerer {
         val.definition_span = Some(head.span);
     }
 
-    fn meets(
-        &mut self,
-        v: ValueId,
-        head_vars: &[(&ast::Var, u32)],
-        m: &ast::MeetsBlock,
-    ) -> Vec<Transition> {
+    fn meets(&mut self, v: ValueId, head_vars: &[Slot], m: &ast::MeetsBlock) -> Vec<Transition> {
         let ty = self.dom.values[v].component_type;
         // Parameter types are copied (they are few) so that `self` stays free for reporting;
         // the scratch lists here are inline for the usual sizes: this is the hot loop of
@@ -1478,7 +1474,7 @@ impl DomainLowerer {
         // Successors, with their variables.
         struct Succ<'a> {
             to: ValueId,
-            vars: SmallVec<[(&'a ast::Var, u32); 4]>,
+            vars: SmallVec<[Slot<'a>; 4]>,
             t: Transition,
         }
         let mut succs: SmallVec<[Succ; 4]> = SmallVec::new();
@@ -1515,8 +1511,9 @@ impl DomainLowerer {
                 constraints: Vec::new(),
                 span: d.span,
             };
-            let mut vars: SmallVec<[(&ast::Var, u32); 4]> = SmallVec::new();
+            let mut vars: SmallVec<[Slot; 4]> = SmallVec::new();
             for (j, a) in d.args.iter().enumerate() {
+                let slot = Slot::new(&a.var, j);
                 let p = TransitionParam::To(j as u32);
                 let ty_j = to_params[j];
                 if let Some(b) = &a.binding {
@@ -1526,14 +1523,16 @@ impl DomainLowerer {
                     }
                 }
                 // A head variable or an earlier argument of the same successor: equality.
-                let earlier = head_vars
-                    .iter()
-                    .find(|(x, _)| same(&x.text, &a.var.text))
-                    .map(|&(_, i)| (TransitionParam::From(i), from_params[i as usize]))
+                let earlier = find_slot(head_vars, slot.name)
+                    .map(|h| {
+                        (
+                            TransitionParam::From(h.index),
+                            from_params[h.index as usize],
+                        )
+                    })
                     .or_else(|| {
-                        vars.iter()
-                            .find(|(x, _): &&(&ast::Var, u32)| same(&x.text, &a.var.text))
-                            .map(|&(_, i)| (TransitionParam::To(i), to_params[i as usize]))
+                        find_slot(&vars, slot.name)
+                            .map(|e| (TransitionParam::To(e.index), to_params[e.index as usize]))
                     });
                 match earlier {
                     Some((q, ty_q)) => {
@@ -1543,7 +1542,7 @@ impl DomainLowerer {
                             self.cx.push(var_type_clash(&self.dom, &a.var, ty_q, ty_j));
                         }
                     }
-                    None => vars.push((&a.var, j as u32)),
+                    None => vars.push(slot),
                 }
             }
             succs.push(Succ { to, vars, t });
@@ -1555,25 +1554,26 @@ impl DomainLowerer {
             };
             let mut attached = false;
             let mut first_error = None;
-            let cvars = constraint_vars(c);
+            let cvars: SmallVec<[&str; 4]> =
+                constraint_vars(c).iter().map(|v| v.text.as_str()).collect();
             for s in succs.iter_mut() {
                 let known = |name: &str| {
-                    head_vars.iter().any(|(x, _)| same(&x.text, name))
-                        || s.vars.iter().any(|(x, _)| same(&x.text, name))
+                    find_slot(head_vars, name).is_some() || find_slot(&s.vars, name).is_some()
                 };
-                if !cvars.iter().all(|v| known(v.text.as_str())) {
+                if !cvars.iter().all(|v| known(v)) {
                     continue;
                 }
                 let to_params = &self.dom.values[s.to].params;
                 let mut resolve = |var: &ast::Var| {
-                    if let Some(&(_, i)) = head_vars.iter().find(|(x, _)| same(&x.text, &var.text))
-                    {
-                        return Some((TransitionParam::From(i), from_params[i as usize]));
+                    let name = var.text.as_str();
+                    if let Some(h) = find_slot(head_vars, name) {
+                        return Some((
+                            TransitionParam::From(h.index),
+                            from_params[h.index as usize],
+                        ));
                     }
-                    s.vars
-                        .iter()
-                        .find(|(x, _)| same(&x.text, &var.text))
-                        .map(|&(_, j)| (TransitionParam::To(j), to_params[j as usize]))
+                    find_slot(&s.vars, name)
+                        .map(|e| (TransitionParam::To(e.index), to_params[e.index as usize]))
                 };
                 match self.cx.constraint(&self.dom, c, &mut resolve, &[]) {
                     Ok(k) => {
@@ -1601,18 +1601,16 @@ impl DomainLowerer {
     fn unattached_constraint(
         &mut self,
         c: &ast::ParamConstraint,
-        head: &[(&ast::Var, u32)],
-        succs: &[&[(&ast::Var, u32)]],
+        head: &[Slot],
+        succs: &[&[Slot]],
     ) {
         let known = |name: &str| {
-            head.iter()
-                .chain(succs.iter().flat_map(|s| s.iter()))
-                .any(|(x, _)| same(&x.text, name))
+            find_slot(head, name).is_some() || succs.iter().any(|s| find_slot(s, name).is_some())
         };
         let all: Vec<&str> = head
             .iter()
             .chain(succs.iter().flat_map(|s| s.iter()))
-            .map(|(x, _)| x.text.as_str())
+            .map(|x| x.name)
             .collect();
         let vars = constraint_vars(c);
         if vars
@@ -1923,6 +1921,29 @@ fn var_type_clash(dom: &Domain, v: &ast::Var, a: ParamTypeId, b: ParamTypeId) ->
         "expected a parameter of type `{}`",
         dom.param_types[a].name
     ))
+}
+
+/// A parameter variable of a `VALUE` head or of a successor, with its parameter index.
+/// The name is kept as a plain `&str` because it is compared many times.
+#[derive(Clone, Copy)]
+struct Slot<'a> {
+    var: &'a ast::Var,
+    name: &'a str,
+    index: u32,
+}
+
+impl<'a> Slot<'a> {
+    fn new(var: &'a ast::Var, index: usize) -> Self {
+        Slot {
+            var,
+            name: var.text.as_str(),
+            index: index as u32,
+        }
+    }
+}
+
+fn find_slot<'s, 'a>(slots: &'s [Slot<'a>], name: &str) -> Option<&'s Slot<'a>> {
+    slots.iter().find(|s| same(s.name, name))
 }
 
 /// Whether two names are equal. Names of variables are a few bytes long: a comparison in

@@ -164,19 +164,18 @@ struct Parser<'t> {
     pos: usize,
     diags: Vec<Diagnostic>,
     eof: Span,
-    /// Reused buffers for the lists a file has many of (their constructs never nest in
-    /// themselves): each list is then allocated once at its exact size, instead of
-    /// regrown (reallocated and copied) element by element.
+    /// Buffers for the lists a file has many of (their constructs never nest in
+    /// themselves), each presized to the length of the previous list of its kind: lists of
+    /// one kind tend to have similar lengths, so most are never regrown (reallocated and
+    /// copied element by element), and none is copied out of a scratch buffer.
     values: Vec<ValueDecl>,
     elements: Vec<MeetsElement>,
 }
 
-/// The items of a reused buffer as a list of their own, leaving the buffer empty.
-// Not `mem::take`: that would hand the buffer over with its spare capacity, and the next
-// list would start again from an empty buffer.
-#[allow(clippy::drain_collect)]
+/// The list built in `buf`, leaving in its place an empty buffer with room for as many.
 fn take_list<T>(buf: &mut Vec<T>) -> Vec<T> {
-    buf.drain(..).collect()
+    let room = buf.len();
+    std::mem::replace(buf, Vec::with_capacity(room))
 }
 
 impl<'t> Parser<'t> {
