@@ -268,19 +268,21 @@ pub fn lex(text: &str, diagnostics: &mut Vec<Diagnostic>) -> Vec<Token> {
     tokens
 }
 
-/// [`lex`], also collecting the tokens the grammar sees (in one pass, for the parser).
+/// [`lex`] for the parser, in one pass: the tokens the grammar sees, and apart from them
+/// the others (comments, unknown characters). The two lists merged by position are what
+/// [`lex`] returns; keeping them apart spares the parser one list entry per token.
 pub(crate) fn lex_for_parser(
     text: &str,
     diagnostics: &mut Vec<Diagnostic>,
-) -> (Vec<Token>, Vec<GrammarToken>) {
-    let mut tokens = Vec::new();
+) -> (Vec<GrammarToken>, Vec<Token>) {
+    let mut trivia = Vec::new();
     let mut grammar = Vec::new();
-    lex_into::<true>(text, diagnostics, &mut tokens, &mut grammar);
-    (tokens, grammar)
+    lex_into::<true>(text, diagnostics, &mut trivia, &mut grammar);
+    (grammar, trivia)
 }
 
-/// Lex into `tokens`, and into `grammar` when `GRAMMAR` (a constant, so the plain lexer
-/// pays nothing for it).
+/// Lex into `tokens`; when `GRAMMAR` (a constant, so the plain lexer pays nothing for it),
+/// the tokens the grammar sees go into `grammar` instead.
 fn lex_into<const GRAMMAR: bool>(
     text: &str,
     diagnostics: &mut Vec<Diagnostic>,
@@ -292,9 +294,10 @@ fn lex_into<const GRAMMAR: bool>(
     // Real files have one token per 2 (dense generated domains) to 4 bytes. Reserving for
     // one per 2 avoids regrowing (copying megabytes) on large inputs; the pages of a large
     // reservation that are never written cost nothing.
-    tokens.reserve(n / 2 + 1);
     if GRAMMAR {
         grammar.reserve(n / 2 + 1);
+    } else {
+        tokens.reserve(n / 2 + 1);
     }
     // A byte-order mark, as some editors write, is not content.
     let mut i = if bytes.starts_with(BOM.as_bytes()) {
@@ -395,8 +398,9 @@ fn lex_into<const GRAMMAR: bool>(
             }
         };
         let span = Span::new(start as u32, i as u32);
-        tokens.push(Token { kind, span });
-        if GRAMMAR && !kind.is_trivia() {
+        if !GRAMMAR || kind.is_trivia() {
+            tokens.push(Token { kind, span });
+        } else {
             let keyword = if kind == TokenKind::Ident {
                 Keyword::of(&text[start..i])
             } else {

@@ -1161,8 +1161,10 @@ impl DomainLowerer {
                         ComponentKind::SimpleGroundStateVariable
                     }
                 };
-                let mut values = Vec::new();
-                let mut seen: HashMap<&str, Span> = HashMap::default();
+                let n = sv.signatures.len();
+                let mut values = Vec::with_capacity(n);
+                let mut seen: HashMap<&str, Span> =
+                    HashMap::with_capacity_and_hasher(n, Default::default());
                 for sig in &sv.signatures {
                     if let Some(&s) = seen.get(sig.name.text.as_str()) {
                         self.cx.duplicate("value", &sig.name, s);

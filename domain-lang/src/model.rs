@@ -750,6 +750,7 @@ impl Domain {
     /// Register a component type (and its values) in the vectors and the name index.
     pub(crate) fn push_component_type(&mut self, t: ComponentType) -> ComponentTypeId {
         let id = ComponentTypeId::from_index(self.component_types.len());
+        self.names.values.reserve(t.values.len());
         for &v in &t.values {
             let key = (id, name_hash(&self.values[v].name));
             self.names.values.entry(key).or_default().push(v);

@@ -66,8 +66,10 @@ pub struct Parse {
     pub file: SourceFile,
     /// Lexical and syntax diagnostics, in source order of detection.
     pub diagnostics: Vec<Diagnostic>,
-    /// Every token of the text, comments and unknown characters included, in order.
-    pub tokens: Vec<Token>,
+    /// The tokens the grammar saw; [`Parse::tokens`] merges them with `trivia`.
+    grammar: Vec<GrammarToken>,
+    /// Comments and unknown characters.
+    trivia: Vec<Token>,
 }
 
 impl Parse {
@@ -75,12 +77,37 @@ impl Parse {
     pub fn has_errors(&self) -> bool {
         self.diagnostics.iter().any(Diagnostic::is_error)
     }
+
+    /// Every token of the text, comments and unknown characters included, in order: the
+    /// tokens [`lexer::lex`] returns.
+    pub fn tokens(&self) -> impl Iterator<Item = Token> + '_ {
+        let mut grammar = self.grammar.iter().map(|t| Token {
+            kind: t.kind,
+            span: t.span,
+        });
+        let mut trivia = self.trivia.iter().copied();
+        let (mut g, mut t) = (grammar.next(), trivia.next());
+        std::iter::from_fn(move || match (g, t) {
+            (Some(a), Some(b)) if b.span.start < a.span.start => {
+                t = trivia.next();
+                Some(b)
+            }
+            (Some(a), _) => {
+                g = grammar.next();
+                Some(a)
+            }
+            (None, b) => {
+                t = trivia.next();
+                b
+            }
+        })
+    }
 }
 
 /// Parse a DDL.3 domain and/or PDL problem.
 pub fn parse(text: &str) -> Parse {
     let mut diagnostics = Vec::new();
-    let (tokens, toks) = lexer::lex_for_parser(text, &mut diagnostics);
+    let (toks, trivia) = lexer::lex_for_parser(text, &mut diagnostics);
     let end = text.len().min(u32::MAX as usize) as u32;
     let mut p = Parser {
         text,
@@ -92,7 +119,7 @@ pub fn parse(text: &str) -> Parse {
         elements: Vec::new(),
     };
     let file = p.file(Span::new(0, end));
-    let mut diagnostics = p.diags;
+    let (mut diagnostics, grammar) = (p.diags, p.toks);
     // Lexical and syntax errors are found in two passes; show them in text order, and only
     // the first `MAX_ERRORS` of them (garbage input would otherwise bury the first error).
     diagnostics.sort_by_key(|d| d.primary.span.start);
@@ -112,7 +139,8 @@ pub fn parse(text: &str) -> Parse {
     Parse {
         file,
         diagnostics,
-        tokens,
+        grammar,
+        trivia,
     }
 }
 

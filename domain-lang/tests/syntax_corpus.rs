@@ -67,7 +67,7 @@ fn every_corpus_file_parses_cleanly_and_losslessly() {
         // Tokens and gaps reproduce the text; gaps are whitespace.
         let mut rebuilt = String::new();
         let mut at = 0usize;
-        for t in &p.tokens {
+        for t in p.tokens() {
             let gap = &text[at..t.span.start as usize];
             assert!(gap.chars().all(char::is_whitespace), "{name}: gap {gap:?}");
             rebuilt.push_str(gap);
@@ -78,10 +78,15 @@ fn every_corpus_file_parses_cleanly_and_losslessly() {
         assert_eq!(rebuilt, text, "{name}: tokens do not reproduce the text");
 
         let mut leaves = Vec::new();
-        let errs = check_spans(&tree(&p.file), &text, &p.tokens, &mut leaves);
+        let errs = check_spans(
+            &tree(&p.file),
+            &text,
+            &p.tokens().collect::<Vec<_>>(),
+            &mut leaves,
+        );
         assert!(errs.is_empty(), "{name}: {errs:#?}");
         leaves.sort();
-        for t in p.tokens.iter().filter(|t| MEANINGFUL.contains(&t.kind)) {
+        for t in p.tokens().filter(|t| MEANINGFUL.contains(&t.kind)) {
             assert!(
                 leaves.binary_search(&t.span).is_ok(),
                 "{name}: token {:?} `{}` at {:?} is not in the tree",

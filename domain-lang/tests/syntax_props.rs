@@ -12,13 +12,16 @@ use syntax_support::{check_spans, tree};
 /// Every invariant that must hold for any input.
 fn check_invariants(text: &str) {
     let p = parse(text);
+    // The parser's tokens (kept as grammar tokens and trivia apart) are the lexer's.
+    let tokens: Vec<_> = p.tokens().collect();
+    assert_eq!(tokens, domain_lang::lexer::lex(text, &mut Vec::new()));
     let len = text.len() as u32;
     let mut at = if text.starts_with(domain_lang::lexer::BOM) {
         domain_lang::lexer::BOM.len() as u32
     } else {
         0
     };
-    for t in &p.tokens {
+    for t in &tokens {
         assert!(t.span.start >= at && t.span.end > t.span.start && t.span.end <= len);
         assert!(
             text[at as usize..t.span.start as usize]
@@ -37,7 +40,7 @@ fn check_invariants(text: &str) {
     let errors = p.diagnostics.iter().filter(|d| d.is_error()).count();
     assert!(errors <= MAX_ERRORS);
     let mut leaves = Vec::new();
-    let errs = check_spans(&tree(&p.file), text, &p.tokens, &mut leaves);
+    let errs = check_spans(&tree(&p.file), text, &tokens, &mut leaves);
     assert!(errs.is_empty(), "{errs:#?}");
     // Rendering never panics either.
     let _ = render_text(&p.diagnostics, &SourceFile::new("x.ddl", text));
