@@ -2,7 +2,7 @@
 //!
 //! The tree is lossless in this sense: every node's span starts and ends on token
 //! boundaries, every leaf (identifier, variable, number, keyword, flag) carries the span of
-//! exactly one token, and the token list of [`crate::parser::Parse`] holds every token
+//! exactly one token, and the tokens of [`crate::parser::Parse`] are every token
 //! (comments included) so the exact text, trivia included, can be recovered from spans.
 //!
 //! Nothing here is resolved or checked beyond the shape of the grammar: names are plain
@@ -12,46 +12,47 @@
 //! A node the parser could not complete is left out of the tree (the error is in the
 //! diagnostics), so every field here is present when its node is.
 //!
-//! Lists that are short in real files (arguments, terms, flags, bounds, …) are [`SmallVec`]s
-//! holding their usual length inline: parsing is dominated by allocation otherwise.
+//! The tree borrows the text it was parsed from (`'t`): a name is a slice of it, never a
+//! copy. Lists that are short in real files (arguments, terms, flags, bounds, …) are
+//! [`SmallVec`]s holding their usual length inline. Both keep parsing from being dominated
+//! by allocation and copying.
 
 use crate::diagnostic::Span;
-pub use compact_str::CompactString;
 use serde::Serialize;
 pub use smallvec::SmallVec;
 
 /// A whole file: `domain [problem] | problem`.
 #[derive(Debug, Clone, PartialEq, Eq, Serialize)]
-pub struct SourceFile {
+pub struct SourceFile<'t> {
     /// The whole text.
     pub span: Span,
     /// The `DOMAIN` block, if the file has one.
-    pub domain: Option<Domain>,
+    pub domain: Option<Domain<'t>>,
     /// The `PROBLEM` block, if the file has one.
-    pub problem: Option<Problem>,
+    pub problem: Option<Problem<'t>>,
 }
 
 /// A name: `[A-Za-z_][A-Za-z0-9_@-]*`. A `-` belongs to the name only when followed by a
 /// name character, so `GOAC-Problem` and `MET-BY` are one name each.
 #[derive(Debug, Clone, PartialEq, Eq, Hash, Serialize)]
-pub struct Ident {
+pub struct Ident<'t> {
     /// The name's token.
     pub span: Span,
     /// The name exactly as written (inline up to 24 bytes: names cost no allocation).
-    pub text: CompactString,
+    pub text: &'t str,
 }
 
 /// A parameter variable `?name`. A `-` belongs to it only when followed by a letter or `_`,
 /// so `?y-3` is `?y`, `-`, `3`.
 #[derive(Debug, Clone, PartialEq, Eq, Hash, Serialize)]
-pub struct Var {
+pub struct Var<'t> {
     /// The variable's token, `?` included.
     pub span: Span,
     /// The text exactly as written, `?` included (e.g. `"?x1"`).
-    pub text: CompactString,
+    pub text: &'t str,
 }
 
-impl Var {
+impl<'t> Var<'t> {
     /// The name without the leading `?`.
     pub fn name(&self) -> &str {
         self.text.strip_prefix('?').unwrap_or(&self.text)
@@ -154,16 +155,16 @@ pub struct Range {
 
 /// One entry of a flag list `<…>` or of a timeline's tag list `(…)`.
 #[derive(Debug, Clone, PartialEq, Eq, Hash, Serialize)]
-pub enum Flag {
+pub enum Flag<'t> {
     /// A word: `u`, `c`, `fact`, `goal`, `uncontrollable`, `functional`, …
-    Name(Ident),
+    Name(Ident<'t>),
     /// `!` (the target must be a new token).
     Bang(Span),
     /// `?` (the target must unify with an existing token).
     Question(Span),
 }
 
-impl Flag {
+impl<'t> Flag<'t> {
     /// The flag's span.
     pub fn span(&self) -> Span {
         match self {
@@ -184,14 +185,14 @@ impl Flag {
 
 /// `<flag, flag, …>` (at least one flag).
 #[derive(Debug, Clone, PartialEq, Eq, Hash, Serialize)]
-pub struct FlagList {
+pub struct FlagList<'t> {
     /// `<` through `>`.
     pub span: Span,
     /// The flags in order.
-    pub flags: SmallVec<[Flag; 1]>,
+    pub flags: SmallVec<[Flag<'t>; 1]>,
 }
 
-impl FlagList {
+impl<'t> FlagList<'t> {
     /// Whether some flag has exactly this text.
     pub fn has(&self, text: &str) -> bool {
         self.flags.iter().any(|f| f.text() == text)
@@ -200,34 +201,34 @@ impl FlagList {
 
 /// `DOMAIN Name { item* }`
 #[derive(Debug, Clone, PartialEq, Eq, Serialize)]
-pub struct Domain {
+pub struct Domain<'t> {
     /// `DOMAIN` through `}`.
     pub span: Span,
     /// The `DOMAIN` keyword.
     pub kw: Span,
     /// The domain's name.
-    pub name: Ident,
+    pub name: Ident<'t>,
     /// Items in source order.
-    pub items: Vec<DomainItem>,
+    pub items: Vec<DomainItem<'t>>,
 }
 
 /// An item of a domain. `TEMPORAL_MODULE` is kept as an item in source order; that there is
 /// exactly one is a semantic check.
 #[derive(Debug, Clone, PartialEq, Eq, Serialize)]
-pub enum DomainItem {
+pub enum DomainItem<'t> {
     /// `TEMPORAL_MODULE …;`
-    TemporalModule(TemporalModule),
+    TemporalModule(TemporalModule<'t>),
     /// `PAR_TYPE …;`
-    ParType(ParType),
+    ParType(ParType<'t>),
     /// `COMP_TYPE …`
-    CompType(CompType),
+    CompType(CompType<'t>),
     /// `COMPONENT …;`
-    Component(Component),
+    Component(Component<'t>),
     /// `SYNCHRONIZE … { … }`
-    Synchronize(Synchronize),
+    Synchronize(Synchronize<'t>),
 }
 
-impl DomainItem {
+impl<'t> DomainItem<'t> {
     /// The item's span.
     pub fn span(&self) -> Span {
         match self {
@@ -242,13 +243,13 @@ impl DomainItem {
 
 /// `TEMPORAL_MODULE name = [origin, horizon], points;`
 #[derive(Debug, Clone, PartialEq, Eq, Serialize)]
-pub struct TemporalModule {
+pub struct TemporalModule<'t> {
     /// Keyword through `;`.
     pub span: Span,
     /// The `TEMPORAL_MODULE` keyword.
     pub kw: Span,
     /// The module's name.
-    pub name: Ident,
+    pub name: Ident<'t>,
     /// `[origin, horizon]`.
     pub range: Range,
     /// The number after the range (the resolution, in the original planners).
@@ -258,20 +259,20 @@ pub struct TemporalModule {
 /// `PAR_TYPE NumericParameterType n = [lo, hi];` or
 /// `PAR_TYPE EnumerationParameterType e = { a, b };`
 #[derive(Debug, Clone, PartialEq, Eq, Serialize)]
-pub struct ParType {
+pub struct ParType<'t> {
     /// Keyword through `;`.
     pub span: Span,
     /// The `PAR_TYPE` keyword.
     pub kw: Span,
     /// The type's name.
-    pub name: Ident,
-    /// Domain of the type.
-    pub def: ParTypeDef,
+    pub name: Ident<'t>,
+    /// Domain<'t> of the type.
+    pub def: ParTypeDef<'t>,
 }
 
 /// The domain of a parameter type.
 #[derive(Debug, Clone, PartialEq, Eq, Serialize)]
-pub enum ParTypeDef {
+pub enum ParTypeDef<'t> {
     /// `NumericParameterType … = [lo, hi]`
     Numeric {
         /// The `NumericParameterType` keyword.
@@ -286,13 +287,13 @@ pub enum ParTypeDef {
         /// `{` through `}`.
         braces: Span,
         /// The literals in order.
-        values: Vec<Ident>,
+        values: Vec<Ident<'t>>,
     },
 }
 
 /// `COMP_TYPE Kind Name …`
 #[derive(Debug, Clone, PartialEq, Eq, Serialize)]
-pub struct CompType {
+pub struct CompType<'t> {
     /// `COMP_TYPE` through the final `}` or `)` (or `;` if one follows).
     pub span: Span,
     /// The `COMP_TYPE` keyword.
@@ -300,16 +301,16 @@ pub struct CompType {
     /// The kind keyword (`SingletonStateVariable`, …).
     pub kind_span: Span,
     /// The type's name.
-    pub name: Ident,
+    pub name: Ident<'t>,
     /// Kind-specific part.
-    pub def: CompTypeDef,
+    pub def: CompTypeDef<'t>,
 }
 
 /// The kind-specific part of a component type.
 #[derive(Debug, Clone, PartialEq, Eq, Serialize)]
-pub enum CompTypeDef {
+pub enum CompTypeDef<'t> {
     /// A state variable type: value signatures and their transitions.
-    StateVariable(StateVariableType),
+    StateVariable(StateVariableType<'t>),
     /// A resource type: its numeric arguments.
     Resource(ResourceType),
 }
@@ -325,61 +326,61 @@ pub enum StateVariableKind {
 
 /// `( V1(type, …), V2(), … ) { VALUE … }`
 #[derive(Debug, Clone, PartialEq, Eq, Serialize)]
-pub struct StateVariableType {
+pub struct StateVariableType<'t> {
     /// Which kind.
     pub kind: StateVariableKind,
     /// The value signatures, in order.
-    pub signatures: Vec<ValueSignature>,
+    pub signatures: Vec<ValueSignature<'t>>,
     /// `{` through `}` of the body.
     pub body: Span,
     /// The `VALUE` declarations, in order.
-    pub values: Vec<ValueDecl>,
+    pub values: Vec<ValueDecl<'t>>,
 }
 
 /// `V(type, …)` in a state variable type's header.
 #[derive(Debug, Clone, PartialEq, Eq, Serialize)]
-pub struct ValueSignature {
+pub struct ValueSignature<'t> {
     /// Name through `)`.
     pub span: Span,
     /// The value's name.
-    pub name: Ident,
+    pub name: Ident<'t>,
     /// Parameter type names, in order.
-    pub param_types: SmallVec<[Ident; 2]>,
+    pub param_types: SmallVec<[Ident<'t>; 2]>,
 }
 
 /// `VALUE [<flags>] V(?p, …) [dmin, dmax] [MEETS { … }]`
 #[derive(Debug, Clone, PartialEq, Eq, Serialize)]
-pub struct ValueDecl {
+pub struct ValueDecl<'t> {
     /// `VALUE` through the end of the `MEETS` block (or the duration).
     pub span: Span,
     /// The `VALUE` keyword.
     pub kw: Span,
     /// Flags, name and parameter variables.
-    pub head: Decision,
+    pub head: Decision<'t>,
     /// Duration bounds.
     pub duration: Range,
     /// Allowed successors, if a `MEETS` block is written.
-    pub meets: Option<MeetsBlock>,
+    pub meets: Option<MeetsBlock<'t>>,
 }
 
 /// `MEETS { element; … }`
 #[derive(Debug, Clone, PartialEq, Eq, Serialize)]
-pub struct MeetsBlock {
+pub struct MeetsBlock<'t> {
     /// `MEETS` through `}`.
     pub span: Span,
     /// The `MEETS` keyword.
     pub kw: Span,
     /// Successor values and parameter constraints, in order.
-    pub elements: Vec<MeetsElement>,
+    pub elements: Vec<MeetsElement<'t>>,
 }
 
 /// An element of a `MEETS` block.
 #[derive(Debug, Clone, PartialEq, Eq, Serialize)]
-pub enum MeetsElement {
+pub enum MeetsElement<'t> {
     /// A successor value `V(?q, …);`
-    Successor(Decision),
+    Successor(Decision<'t>),
     /// A parameter constraint `?p = ?q;`
-    Constraint(ParamConstraint),
+    Constraint(ParamConstraint<'t>),
 }
 
 /// `RenewableResource T (capacity)` or `ConsumableResource T (min, max[, initial])`.
@@ -406,17 +407,17 @@ pub enum ResourceKind {
 /// synchronization triggers and targets, and problem tokens. Resource values are written
 /// `REQUIREMENT(?a)`, `PRODUCTION(?a)`, `CONSUMPTION(?a)` (see [`Decision::resource_kind`]).
 #[derive(Debug, Clone, PartialEq, Eq, Serialize)]
-pub struct Decision {
+pub struct Decision<'t> {
     /// Flags (if any) through `)`.
     pub span: Span,
     /// `<…>` before the name.
-    pub flags: Option<FlagList>,
+    pub flags: Option<FlagList<'t>>,
     /// The value's name.
-    pub name: Ident,
+    pub name: Ident<'t>,
     /// `(` through `)`.
     pub parens: Span,
     /// Arguments in order.
-    pub args: SmallVec<[Arg; 2]>,
+    pub args: SmallVec<[Arg<'t>; 2]>,
 }
 
 /// The resource activity a decision names, if it is one.
@@ -430,10 +431,10 @@ pub enum ResourceDecisionKind {
     Consumption,
 }
 
-impl Decision {
+impl<'t> Decision<'t> {
     /// Whether the name is one of the resource activity keywords.
     pub fn resource_kind(&self) -> Option<ResourceDecisionKind> {
-        match self.name.text.as_str() {
+        match self.name.text {
             "REQUIREMENT" => Some(ResourceDecisionKind::Requirement),
             "PRODUCTION" => Some(ResourceDecisionKind::Production),
             "CONSUMPTION" => Some(ResourceDecisionKind::Consumption),
@@ -444,25 +445,25 @@ impl Decision {
 
 /// An argument `?x` or `?x = literal` (inline binding).
 #[derive(Debug, Clone, PartialEq, Eq, Serialize)]
-pub struct Arg {
+pub struct Arg<'t> {
     /// Variable through the literal.
     pub span: Span,
     /// The variable.
-    pub var: Var,
+    pub var: Var<'t>,
     /// `= literal`, if written.
-    pub binding: Option<Box<Literal>>,
+    pub binding: Option<Box<Literal<'t>>>,
 }
 
 /// A constant: a number or an enumeration literal.
 #[derive(Debug, Clone, PartialEq, Eq, Serialize)]
-pub enum Literal {
+pub enum Literal<'t> {
     /// A number.
     Number(Number),
     /// An enumeration literal (or any name).
-    Name(Ident),
+    Name(Ident<'t>),
 }
 
-impl Literal {
+impl<'t> Literal<'t> {
     /// The literal's span.
     pub fn span(&self) -> Span {
         match self {
@@ -474,17 +475,17 @@ impl Literal {
 
 /// `COMPONENT Name { timeline* } : Type;`
 #[derive(Debug, Clone, PartialEq, Eq, Serialize)]
-pub struct Component {
+pub struct Component<'t> {
     /// `COMPONENT` through `;`.
     pub span: Span,
     /// The `COMPONENT` keyword.
     pub kw: Span,
     /// The component's name.
-    pub name: Ident,
+    pub name: Ident<'t>,
     /// Timelines in order (the corpus always has one).
-    pub timelines: SmallVec<[Timeline; 1]>,
+    pub timelines: SmallVec<[Timeline<'t>; 1]>,
     /// The component type's name after `:`.
-    pub type_name: Ident,
+    pub type_name: Ident<'t>,
 }
 
 /// The kind keyword of a timeline.
@@ -527,7 +528,7 @@ impl TimelineKind {
 
 /// `FLEXIBLE name(tag, …)`
 #[derive(Debug, Clone, PartialEq, Eq, Serialize)]
-pub struct Timeline {
+pub struct Timeline<'t> {
     /// Kind keyword through `)`.
     pub span: Span,
     /// Which kind.
@@ -535,53 +536,53 @@ pub struct Timeline {
     /// The kind keyword.
     pub kind_span: Span,
     /// The timeline's name.
-    pub name: Ident,
+    pub name: Ident<'t>,
     /// Tags in order (`uncontrollable`, `functional`, `trex_internal`, `!`, …).
-    pub tags: SmallVec<[Flag; 1]>,
+    pub tags: SmallVec<[Flag<'t>; 1]>,
 }
 
 /// `SYNCHRONIZE Component.timeline { rule+ }`
 #[derive(Debug, Clone, PartialEq, Eq, Serialize)]
-pub struct Synchronize {
+pub struct Synchronize<'t> {
     /// `SYNCHRONIZE` through `}`.
     pub span: Span,
     /// The `SYNCHRONIZE` keyword.
     pub kw: Span,
     /// The triggering component.
-    pub component: Ident,
+    pub component: Ident<'t>,
     /// Its timeline.
-    pub timeline: Ident,
+    pub timeline: Ident<'t>,
     /// The rules in order; several for the same trigger value are alternatives.
-    pub rules: Vec<SyncRule>,
+    pub rules: Vec<SyncRule<'t>>,
 }
 
 /// `VALUE Trigger(?p, …) { statement* }`
 #[derive(Debug, Clone, PartialEq, Eq, Serialize)]
-pub struct SyncRule {
+pub struct SyncRule<'t> {
     /// `VALUE` through `}`.
     pub span: Span,
     /// The `VALUE` keyword.
     pub kw: Span,
     /// The triggering value pattern.
-    pub trigger: Decision,
+    pub trigger: Decision<'t>,
     /// `{` through `}`.
     pub body: Span,
     /// Targets, relations and parameter constraints, in order.
-    pub statements: Vec<Statement>,
+    pub statements: Vec<Statement<'t>>,
 }
 
 /// A statement of a synchronization body or of a problem.
 #[derive(Debug, Clone, PartialEq, Eq, Serialize)]
-pub enum Statement {
+pub enum Statement<'t> {
     /// `label [<flags>] C.tl.V(…) [AT r r r];`
-    Token(TokenDecl),
+    Token(TokenDecl<'t>),
     /// `[from] REL bounds* to;`
-    Relation(RelationStmt),
+    Relation(RelationStmt<'t>),
     /// `lhs op rhs;`
-    Constraint(ParamConstraint),
+    Constraint(ParamConstraint<'t>),
 }
 
-impl Statement {
+impl<'t> Statement<'t> {
     /// The statement's span (without the `;`).
     pub fn span(&self) -> Span {
         match self {
@@ -594,19 +595,19 @@ impl Statement {
 
 /// `label [<flags>] Component.timeline.Value(args) [AT [s] [e] [d]]`
 #[derive(Debug, Clone, PartialEq, Eq, Serialize)]
-pub struct TokenDecl {
+pub struct TokenDecl<'t> {
     /// Label through the last range (without `;`).
     pub span: Span,
     /// The label naming this token.
-    pub label: Ident,
+    pub label: Ident<'t>,
     /// `<…>` after the label (`<!>`, `<?>`, `<fact>`, `<goal,!>`, …).
-    pub flags: Option<FlagList>,
+    pub flags: Option<FlagList<'t>>,
     /// The component.
-    pub component: Ident,
+    pub component: Ident<'t>,
     /// Its timeline.
-    pub timeline: Ident,
+    pub timeline: Ident<'t>,
     /// The value pattern (may carry its own flags, as the grammar allows).
-    pub value: Decision,
+    pub value: Decision<'t>,
     /// `AT [start] [end] [duration]`, if written.
     pub at: Option<AtClause>,
 }
@@ -625,11 +626,11 @@ pub struct AtClause {
 /// `[from] KEYWORD bounds* to` (without `;`). Without `from`, the relation starts at the
 /// triggering token of the enclosing synchronization rule.
 #[derive(Debug, Clone, PartialEq, Eq, Serialize)]
-pub struct RelationStmt {
+pub struct RelationStmt<'t> {
     /// `from` (or the keyword) through `to`.
     pub span: Span,
     /// The left token's label.
-    pub from: Option<Ident>,
+    pub from: Option<Ident<'t>>,
     /// The keyword.
     pub kind: RelationKind,
     /// The keyword's token.
@@ -637,7 +638,7 @@ pub struct RelationStmt {
     /// The bound ranges as written (their number is checked by lowering).
     pub bounds: SmallVec<[Range; 2]>,
     /// The right token's label.
-    pub to: Ident,
+    pub to: Ident<'t>,
 }
 
 /// Every temporal relation keyword of the DDL.3 grammar (PLATINUm `ddl3.g`).
@@ -821,31 +822,31 @@ impl CmpOp {
 
 /// `lhs op rhs`, e.g. `?x = 2 * ?y + 3`, `?l1 != ?l`, `?loc = location3`.
 #[derive(Debug, Clone, PartialEq, Eq, Serialize)]
-pub struct ParamConstraint {
+pub struct ParamConstraint<'t> {
     /// `lhs` through `rhs` (without `;`).
     pub span: Span,
     /// Left side.
-    pub lhs: Expr,
+    pub lhs: Expr<'t>,
     /// The operator.
     pub op: CmpOp,
     /// The operator's token.
     pub op_span: Span,
     /// Right side.
-    pub rhs: Expr,
+    pub rhs: Expr<'t>,
 }
 
 /// A sum of terms `t1 ± t2 ± …` (at least one term).
 #[derive(Debug, Clone, PartialEq, Eq, Serialize)]
-pub struct Expr {
+pub struct Expr<'t> {
     /// First through last term.
     pub span: Span,
     /// Terms in order.
-    pub terms: SmallVec<[Term; 1]>,
+    pub terms: SmallVec<[Term<'t>; 1]>,
 }
 
 /// `[±] [coefficient *] atom`. Every term after the first has a sign (the `+`/`-` joining it).
 #[derive(Debug, Clone, PartialEq, Eq, Serialize)]
-pub struct Term {
+pub struct Term<'t> {
     /// Sign (if any) through the atom.
     pub span: Span,
     /// The sign or joining operator.
@@ -853,23 +854,23 @@ pub struct Term {
     /// `n *` before the atom.
     pub coefficient: Option<IntLit>,
     /// The operand.
-    pub atom: Atom,
+    pub atom: Atom<'t>,
 }
 
 /// The operand of a [`Term`].
 #[derive(Debug, Clone, PartialEq, Eq, Serialize)]
-pub enum Atom {
+pub enum Atom<'t> {
     /// `?x`
-    Var(Var),
+    Var(Var<'t>),
     /// Digits (the term's sign applies).
     Int(IntLit),
     /// `INF` (the term's sign applies).
     Inf(Span),
     /// An enumeration literal.
-    Name(Ident),
+    Name(Ident<'t>),
 }
 
-impl Atom {
+impl<'t> Atom<'t> {
     /// The atom's span.
     pub fn span(&self) -> Span {
         match self {
@@ -883,19 +884,19 @@ impl Atom {
 
 /// `PROBLEM Name (DOMAIN DomainName) { statement* }`
 #[derive(Debug, Clone, PartialEq, Eq, Serialize)]
-pub struct Problem {
+pub struct Problem<'t> {
     /// `PROBLEM` through `}`.
     pub span: Span,
     /// The `PROBLEM` keyword.
     pub kw: Span,
     /// The problem's name.
-    pub name: Ident,
+    pub name: Ident<'t>,
     /// The `DOMAIN` keyword inside the parentheses.
     pub domain_kw: Span,
     /// The domain it is written for.
-    pub domain: Ident,
+    pub domain: Ident<'t>,
     /// Facts, goals, bindings and relations, in order.
-    pub statements: Vec<Statement>,
+    pub statements: Vec<Statement<'t>>,
 }
 
 #[cfg(test)]

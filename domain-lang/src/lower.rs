@@ -298,7 +298,7 @@ impl Cx {
     /// Mark the variables of a decision that failed to resolve.
     fn break_args(&mut self, d: &ast::Decision) {
         self.broken
-            .extend(d.args.iter().map(|a| a.var.text.as_str().to_owned()));
+            .extend(d.args.iter().map(|a| a.var.text.to_owned()));
     }
 
     /// A number as a bound; large literals are reported.
@@ -372,7 +372,7 @@ impl Cx {
         context: &str,
         candidates: impl IntoIterator<Item = &'a str>,
     ) {
-        if self.broken.contains(name.text.as_str()) {
+        if self.broken.contains(name.text) {
             return;
         }
         let cands: Vec<&str> = candidates.into_iter().collect();
@@ -457,7 +457,7 @@ impl Cx {
             match &t.atom {
                 Atom::Var(v) => {
                     let Some((p, ty)) = resolve(v) else {
-                        if self.broken.contains(v.text.as_str()) {
+                        if self.broken.contains(v.text) {
                             return Ok(None);
                         }
                         return Err(Diagnostic::error(
@@ -605,7 +605,7 @@ fn out_of_range(v: i64, ty: &str, range: Interval, span: Span) -> Diagnostic {
 }
 
 /// A single unsigned, uncoefficiented atom, if the expression is one.
-fn plain_atom(e: &ast::Expr) -> Option<&Atom> {
+fn plain_atom<'a>(e: &'a ast::Expr) -> Option<&'a Atom<'a>> {
     match e.terms.as_slice() {
         [t] if t.sign.is_none() && t.coefficient.is_none() => Some(&t.atom),
         _ => None,
@@ -812,18 +812,18 @@ fn compatible(dom: &Domain, a: ParamTypeId, b: ParamTypeId) -> bool {
         )
 }
 
-fn token_mode(
+fn token_mode<'t>(
     cx: &mut Cx,
-    flags: impl Iterator<Item = ast::Flag>,
+    flags: impl Iterator<Item = ast::Flag<'t>>,
     allowed: &[&str],
-) -> (TargetMode, Vec<ast::Flag>) {
+) -> (TargetMode, Vec<ast::Flag<'t>>) {
     let (mut bang, mut question) = (None, None);
     let mut rest = Vec::new();
     for f in flags {
         match f {
             ast::Flag::Bang(s) => bang = Some(s),
             ast::Flag::Question(s) => question = Some(s),
-            ast::Flag::Name(ref i) if allowed.contains(&i.text.as_str()) => rest.push(f),
+            ast::Flag::Name(ref i) if allowed.contains(&i.text) => rest.push(f),
             ast::Flag::Name(i) => cx.push(
                 Diagnostic::warning(
                     "W0202",
@@ -864,7 +864,7 @@ fn flag_list(a: &[&str], b: &[&str]) -> String {
         .join(", ")
 }
 
-fn all_flags(t: &ast::TokenDecl) -> impl Iterator<Item = ast::Flag> + '_ {
+fn all_flags<'a, 't>(t: &'a ast::TokenDecl<'t>) -> impl Iterator<Item = ast::Flag<'t>> + 'a {
     t.flags
         .iter()
         .chain(&t.value.flags)
@@ -903,7 +903,7 @@ fn resolve_timeline(
     comp: &ast::Ident,
     tl: &ast::Ident,
 ) -> Option<TimelineId> {
-    let Some(c) = dom.component_by_name(comp.text.as_str()) else {
+    let Some(c) = dom.component_by_name(comp.text) else {
         cx.unknown(
             "E0219",
             "component",
@@ -979,7 +979,7 @@ impl DomainLowerer {
         };
         DomainLowerer {
             cx: Cx::default(),
-            dom: Domain::new(ast.name.text.as_str().to_owned(), tm, ast.name.span),
+            dom: Domain::new(ast.name.text.to_owned(), tm, ast.name.span),
             param_type_names: HashMap::default(),
         }
     }
@@ -1089,7 +1089,7 @@ impl DomainLowerer {
             );
         }
         self.dom.temporal_module = TemporalModule {
-            name: tm.name.text.as_str().to_owned(),
+            name: tm.name.text.to_owned(),
             origin: origin.unwrap_or(0),
             horizon: horizon.unwrap_or(0),
             resolution: resolution.unwrap_or(0),
@@ -1098,7 +1098,7 @@ impl DomainLowerer {
     }
 
     fn param_type(&mut self, p: &ast::ParType) {
-        if let Some(&first) = self.param_type_names.get(p.name.text.as_str()) {
+        if let Some(&first) = self.param_type_names.get(p.name.text) {
             let s = self.dom.param_types[first].span;
             self.cx.duplicate("parameter type", &p.name, s);
             return;
@@ -1112,14 +1112,14 @@ impl DomainLowerer {
                 let mut symbols: Vec<SymbolId> = Vec::new();
                 let mut spans: HashMap<&str, Span> = HashMap::default();
                 for v in values {
-                    if let Some(&first) = spans.get(v.text.as_str()) {
+                    if let Some(&first) = spans.get(v.text) {
                         self.cx.duplicate("symbol", v, first);
                         continue;
                     }
                     spans.insert(&v.text, v.span);
                     let ordinal = symbols.len() as u32;
                     symbols.push(self.dom.symbols.push(Symbol {
-                        name: v.text.as_str().to_owned(),
+                        name: v.text.to_owned(),
                         ty: id,
                         ordinal,
                     }));
@@ -1128,16 +1128,15 @@ impl DomainLowerer {
             }
         };
         self.dom.param_types.push(ParamType {
-            name: p.name.text.as_str().to_owned(),
+            name: p.name.text.to_owned(),
             kind,
             span: p.name.span,
         });
-        self.param_type_names
-            .insert(p.name.text.as_str().to_owned(), id);
+        self.param_type_names.insert(p.name.text.to_owned(), id);
     }
 
     fn lookup_param_type(&mut self, name: &ast::Ident) -> Option<ParamTypeId> {
-        let found = self.param_type_names.get(name.text.as_str()).copied();
+        let found = self.param_type_names.get(name.text).copied();
         if found.is_none() {
             let mut names: Vec<&str> = self.param_type_names.keys().map(String::as_str).collect();
             names.sort_unstable();
@@ -1147,7 +1146,7 @@ impl DomainLowerer {
     }
 
     fn component_type(&mut self, t: &ast::CompType) -> Option<ComponentTypeId> {
-        if let Some(first) = self.dom.component_type_by_name(t.name.text.as_str()) {
+        if let Some(first) = self.dom.component_type_by_name(t.name.text) {
             let s = self.dom.component_types[first].span;
             self.cx.duplicate("component type", &t.name, s);
             return None;
@@ -1166,7 +1165,7 @@ impl DomainLowerer {
                 let mut seen: HashMap<&str, Span> =
                     HashMap::with_capacity_and_hasher(n, Default::default());
                 for sig in &sv.signatures {
-                    if let Some(&s) = seen.get(sig.name.text.as_str()) {
+                    if let Some(&s) = seen.get(sig.name.text) {
                         self.cx.duplicate("value", &sig.name, s);
                         continue;
                     }
@@ -1192,7 +1191,7 @@ impl DomainLowerer {
                         .filter_map(|p| self.lookup_param_type(p))
                         .collect();
                     if params.len() != sig.param_types.len() {
-                        self.cx.broken.insert(sig.name.text.as_str().to_owned());
+                        self.cx.broken.insert(sig.name.text.to_owned());
                         continue;
                     }
                     seen.insert(&sig.name.text, sig.span);
@@ -1202,7 +1201,7 @@ impl DomainLowerer {
                         Controllability::Controllable
                     };
                     values.push(self.dom.values.push(Value {
-                        name: sig.name.text.as_str().to_owned(),
+                        name: sig.name.text.to_owned(),
                         component_type: id,
                         params,
                         controllability,
@@ -1218,7 +1217,7 @@ impl DomainLowerer {
             ast::CompTypeDef::Resource(r) => self.resource(id, t, r)?,
         };
         self.dom.push_component_type(ComponentType {
-            name: t.name.text.as_str().to_owned(),
+            name: t.name.text.to_owned(),
             kind,
             values,
             span: t.name.span,
@@ -1556,8 +1555,7 @@ impl DomainLowerer {
             };
             let mut attached = false;
             let mut first_error = None;
-            let cvars: SmallVec<[&str; 4]> =
-                constraint_vars(c).iter().map(|v| v.text.as_str()).collect();
+            let cvars: SmallVec<[&str; 4]> = constraint_vars(c).iter().map(|v| v.text).collect();
             for s in succs.iter_mut() {
                 let known = |name: &str| {
                     find_slot(head_vars, name).is_some() || find_slot(&s.vars, name).is_some()
@@ -1567,7 +1565,7 @@ impl DomainLowerer {
                 }
                 let to_params = &self.dom.values[s.to].params;
                 let mut resolve = |var: &ast::Var| {
-                    let name = var.text.as_str();
+                    let name = var.text;
                     if let Some(h) = find_slot(head_vars, name) {
                         return Some((
                             TransitionParam::From(h.index),
@@ -1615,13 +1613,10 @@ impl DomainLowerer {
             .map(|x| x.name)
             .collect();
         let vars = constraint_vars(c);
-        if vars
-            .iter()
-            .any(|v| self.cx.broken.contains(v.text.as_str()))
-        {
+        if vars.iter().any(|v| self.cx.broken.contains(v.text)) {
             return;
         }
-        if let Some(v) = vars.iter().find(|v| !known(v.text.as_str())) {
+        if let Some(v) = vars.iter().find(|v| !known(v.text)) {
             self.cx.push(
                 Diagnostic::error(
                     "E0214",
@@ -1650,12 +1645,12 @@ impl DomainLowerer {
     }
 
     fn component(&mut self, c: &ast::Component) {
-        if let Some(first) = self.dom.component_by_name(c.name.text.as_str()) {
+        if let Some(first) = self.dom.component_by_name(c.name.text) {
             let s = self.dom.components[first].span;
             self.cx.duplicate("component", &c.name, s);
             return;
         }
-        let Some(ty) = self.dom.component_type_by_name(c.type_name.text.as_str()) else {
+        let Some(ty) = self.dom.component_type_by_name(c.type_name.text) else {
             let names: Vec<String> = self
                 .dom
                 .component_types
@@ -1669,7 +1664,7 @@ impl DomainLowerer {
                 "",
                 names.iter().map(String::as_str),
             );
-            self.cx.broken.insert(c.name.text.as_str().to_owned());
+            self.cx.broken.insert(c.name.text.to_owned());
             return;
         };
         let id = ComponentId::from_index(self.dom.components.len());
@@ -1685,7 +1680,7 @@ impl DomainLowerer {
             }
             let tags: Vec<String> = t.tags.iter().map(|f| f.text().to_string()).collect();
             timelines.push(self.dom.timelines.push(Timeline {
-                name: t.name.text.as_str().to_owned(),
+                name: t.name.text.to_owned(),
                 component: id,
                 kind: t.kind.keyword().to_string(),
                 external: tags.iter().any(|t| t == "uncontrollable"),
@@ -1695,7 +1690,7 @@ impl DomainLowerer {
             }));
         }
         self.dom.push_component(Component {
-            name: c.name.text.as_str().to_owned(),
+            name: c.name.text.to_owned(),
             ty,
             timelines,
             span: c.name.span,
@@ -1741,7 +1736,7 @@ impl DomainLowerer {
         let mut labels: HashMap<&str, (u32, Span)> = HashMap::default();
         for st in &rule.statements {
             let Statement::Token(t) = st else { continue };
-            if let Some(&(_, first)) = labels.get(t.label.text.as_str()) {
+            if let Some(&(_, first)) = labels.get(t.label.text) {
                 self.cx.duplicate("label", &t.label, first);
                 continue;
             }
@@ -1762,7 +1757,7 @@ impl DomainLowerer {
                     Some((ttl, resolve_value(&mut self.cx, &self.dom, ttl, &t.value)?))
                 });
             let Some((ttl, value)) = resolved else {
-                self.cx.broken.insert(t.label.text.as_str().to_owned());
+                self.cx.broken.insert(t.label.text.to_owned());
                 self.cx.break_args(&t.value);
                 continue;
             };
@@ -1777,7 +1772,7 @@ impl DomainLowerer {
                 &vparams,
             );
             targets.push(SyncTarget {
-                label: t.label.text.as_str().to_owned(),
+                label: t.label.text.to_owned(),
                 timeline: ttl,
                 value,
                 mode,
@@ -1793,7 +1788,7 @@ impl DomainLowerer {
         for st in &rule.statements {
             match st {
                 Statement::Relation(r) => {
-                    let find = |cx: &mut Cx, l: &ast::Ident| match labels.get(l.text.as_str()) {
+                    let find = |cx: &mut Cx, l: &ast::Ident| match labels.get(l.text) {
                         Some(&(i, _)) => Some(TokenRef::Target(i)),
                         None => {
                             cx.unknown(
@@ -1878,9 +1873,9 @@ impl DomainLowerer {
                         self.cx.push(var_type_clash(&self.dom, &a.var, ty_q, ty));
                     }
                 }
-                None => scope.vars.push((a.var.text.as_str().to_owned(), p, ty)),
+                None => scope.vars.push((a.var.text.to_owned(), p, ty)),
             }
-            names.push(a.var.text.as_str().to_owned());
+            names.push(a.var.text.to_owned());
         }
         names
     }
@@ -1929,7 +1924,7 @@ fn var_type_clash(dom: &Domain, v: &ast::Var, a: ParamTypeId, b: ParamTypeId) ->
 /// The name is kept as a plain `&str` because it is compared many times.
 #[derive(Clone, Copy)]
 struct Slot<'a> {
-    var: &'a ast::Var,
+    var: &'a ast::Var<'a>,
     name: &'a str,
     index: u32,
 }
@@ -1938,7 +1933,7 @@ impl<'a> Slot<'a> {
     fn new(var: &'a ast::Var, index: usize) -> Self {
         Slot {
             var,
-            name: var.text.as_str(),
+            name: var.text,
             index: index as u32,
         }
     }
@@ -1956,7 +1951,7 @@ fn same(a: &str, b: &str) -> bool {
     a.len() == b.len() && a.iter().zip(b).all(|(x, y)| x == y)
 }
 
-fn constraint_vars(c: &ast::ParamConstraint) -> SmallVec<[&ast::Var; 4]> {
+fn constraint_vars<'a>(c: &'a ast::ParamConstraint) -> SmallVec<[&'a ast::Var<'a>; 4]> {
     c.lhs
         .terms
         .iter()
@@ -1985,8 +1980,8 @@ impl<'d> ProblemLowerer<'d> {
             cx: Cx::default(),
             dom,
             prob: Problem {
-                name: ast.name.text.as_str().to_owned(),
-                domain: ast.domain.text.as_str().to_owned(),
+                name: ast.name.text.to_owned(),
+                domain: ast.domain.text.to_owned(),
                 origin: tm.origin,
                 horizon: tm.horizon,
                 tokens: IdVec::new(),
@@ -2018,7 +2013,7 @@ impl<'d> ProblemLowerer<'d> {
         let mut labels: HashMap<&str, (ProblemTokenId, Span)> = HashMap::default();
         for st in &ast.statements {
             let Statement::Token(t) = st else { continue };
-            if let Some(&(_, first)) = labels.get(t.label.text.as_str()) {
+            if let Some(&(_, first)) = labels.get(t.label.text) {
                 self.cx.duplicate("label", &t.label, first);
                 continue;
             }
@@ -2031,7 +2026,7 @@ impl<'d> ProblemLowerer<'d> {
                 Statement::Constraint(c) => self.constraint(c),
                 Statement::Relation(r) => {
                     let names: Vec<&str> = labels.keys().copied().collect();
-                    let find = |cx: &mut Cx, l: &ast::Ident| match labels.get(l.text.as_str()) {
+                    let find = |cx: &mut Cx, l: &ast::Ident| match labels.get(l.text) {
                         Some(&(i, _)) => Some(i),
                         None => {
                             let mut names = names.clone();
@@ -2110,7 +2105,7 @@ impl<'d> ProblemLowerer<'d> {
         let value = tl.and_then(|tl| resolve_value(&mut self.cx, self.dom, tl, &t.value));
         let window = self.window(t);
         let (Some(role), Some(tl), Some(value), Some(window)) = (role, tl, value, window) else {
-            self.cx.broken.insert(t.label.text.as_str().to_owned());
+            self.cx.broken.insert(t.label.text.to_owned());
             self.cx.break_args(&t.value);
             return None;
         };
@@ -2132,7 +2127,7 @@ impl<'d> ProblemLowerer<'d> {
             args.push(var);
         }
         Some(self.prob.tokens.push(ProblemToken {
-            label: t.label.text.as_str().to_owned(),
+            label: t.label.text.to_owned(),
             kind,
             timeline: tl,
             value,
@@ -2165,7 +2160,7 @@ impl<'d> ProblemLowerer<'d> {
 
     /// The variable named `v`, created with type `ty` at its first occurrence.
     fn var(&mut self, v: &ast::Var, ty: ParamTypeId) -> Option<ProblemVarId> {
-        if let Some(&id) = self.var_names.get(v.text.as_str()) {
+        if let Some(&id) = self.var_names.get(v.text) {
             let have = self.prob.vars[id].ty;
             if !compatible(self.dom, have, ty) {
                 self.cx.push(
@@ -2193,7 +2188,7 @@ impl<'d> ProblemLowerer<'d> {
             binding: None,
             span: v.span,
         });
-        self.var_names.insert(v.text.as_str().to_owned(), id);
+        self.var_names.insert(v.text.to_owned(), id);
         Some(id)
     }
 
@@ -2242,7 +2237,7 @@ impl<'d> ProblemLowerer<'d> {
                 })),
                 _ => None,
             };
-            if let (Some(lit), Some(&var)) = (lit, self.var_names.get(v.text.as_str())) {
+            if let (Some(lit), Some(&var)) = (lit, self.var_names.get(v.text)) {
                 match literal_value(self.dom, self.prob.vars[var].ty, &lit) {
                     Ok(val) => self.bind(var, val, c.span),
                     Err(e) => self.cx.push(e),
@@ -2253,7 +2248,7 @@ impl<'d> ProblemLowerer<'d> {
         let (names, vars) = (&self.var_names, &self.prob.vars);
         let mut known: Vec<&str> = names.keys().map(String::as_str).collect();
         known.sort_unstable();
-        let mut resolve = |v: &ast::Var| names.get(v.text.as_str()).map(|&id| (id, vars[id].ty));
+        let mut resolve = |v: &ast::Var| names.get(v.text).map(|&id| (id, vars[id].ty));
         match self.cx.constraint(self.dom, c, &mut resolve, &known) {
             Ok(k) => self.prob.constraints.extend(k),
             Err(e) => self.cx.push(e),

@@ -61,9 +61,9 @@ pub const MAX_ERRORS: usize = 100;
 
 /// The result of [`parse`].
 #[derive(Debug, Clone)]
-pub struct Parse {
+pub struct Parse<'t> {
     /// The tree (complete nodes only).
-    pub file: SourceFile,
+    pub file: SourceFile<'t>,
     /// Lexical and syntax diagnostics, in source order of detection.
     pub diagnostics: Vec<Diagnostic>,
     /// The tokens the grammar saw; [`Parse::tokens`] merges them with `trivia`.
@@ -72,7 +72,7 @@ pub struct Parse {
     trivia: Vec<Token>,
 }
 
-impl Parse {
+impl Parse<'_> {
     /// Whether any diagnostic is an error.
     pub fn has_errors(&self) -> bool {
         self.diagnostics.iter().any(Diagnostic::is_error)
@@ -105,7 +105,7 @@ impl Parse {
 }
 
 /// Parse a DDL.3 domain and/or PDL problem.
-pub fn parse(text: &str) -> Parse {
+pub fn parse(text: &str) -> Parse<'_> {
     let mut diagnostics = Vec::new();
     let (toks, trivia) = lexer::lex_for_parser(text, &mut diagnostics);
     let end = text.len().min(u32::MAX as usize) as u32;
@@ -196,8 +196,8 @@ struct Parser<'t> {
     /// themselves), each presized to the length of the previous list of its kind: lists of
     /// one kind tend to have similar lengths, so most are never regrown (reallocated and
     /// copied element by element), and none is copied out of a scratch buffer.
-    values: Vec<ValueDecl>,
-    elements: Vec<MeetsElement>,
+    values: Vec<ValueDecl<'t>>,
+    elements: Vec<MeetsElement<'t>>,
 }
 
 /// The list built in `buf`, leaving in its place an empty buffer with room for as many.
@@ -320,15 +320,15 @@ impl<'t> Parser<'t> {
         s
     }
 
-    fn ident(&mut self) -> Ident {
+    fn ident(&mut self) -> Ident<'t> {
         let t = self.bump();
         Ident {
             span: t.span,
-            text: CompactString::from(t.span.text(self.text)),
+            text: t.span.text(self.text),
         }
     }
 
-    fn expect_ident(&mut self, what: &str) -> Option<Ident> {
+    fn expect_ident(&mut self, what: &str) -> Option<Ident<'t>> {
         if self.at(TokenKind::Ident) {
             Some(self.ident())
         } else {
@@ -429,9 +429,9 @@ impl<'t> Parser<'t> {
 
     // ---- file ---------------------------------------------------------------------------
 
-    fn file(&mut self, span: Span) -> SourceFile {
-        let mut domain: Option<Domain> = None;
-        let mut problem: Option<Problem> = None;
+    fn file(&mut self, span: Span) -> SourceFile<'t> {
+        let mut domain: Option<Domain<'t>> = None;
+        let mut problem: Option<Problem<'t>> = None;
         let mut seen_domain = false;
         let mut seen_problem = false;
         if self.nth(0).is_none() {
@@ -507,7 +507,7 @@ impl<'t> Parser<'t> {
 
     // ---- domain -------------------------------------------------------------------------
 
-    fn domain(&mut self) -> Option<Domain> {
+    fn domain(&mut self) -> Option<Domain<'t>> {
         let kw = self.bump().span;
         let name = self.expect_ident("the domain's name");
         let open = if name.is_some() {
@@ -574,7 +574,7 @@ impl<'t> Parser<'t> {
         })
     }
 
-    fn temporal_module(&mut self) -> Option<TemporalModule> {
+    fn temporal_module(&mut self) -> Option<TemporalModule<'t>> {
         let kw = self.bump().span;
         let name = self.expect_ident("the temporal module's name")?;
         self.expect(TokenKind::Eq, "`=`")?;
@@ -592,10 +592,10 @@ impl<'t> Parser<'t> {
         })
     }
 
-    fn par_type(&mut self) -> Option<ParType> {
+    fn par_type(&mut self) -> Option<ParType<'t>> {
         let kw = self.bump().span;
         let kind = self.expect_ident("a parameter type kind")?;
-        let numeric = match kind.text.as_str() {
+        let numeric = match kind.text {
             "NumericParameterType" => true,
             "EnumerationParameterType" => false,
             other => {
@@ -644,7 +644,7 @@ impl<'t> Parser<'t> {
         })
     }
 
-    fn comp_type(&mut self) -> Option<CompType> {
+    fn comp_type(&mut self) -> Option<CompType<'t>> {
         let kw = self.bump().span;
         let kind = self.expect_ident("a component type kind")?;
         let which = COMP_TYPE_KINDS.iter().position(|k| *k == kind.text);
@@ -726,7 +726,7 @@ impl<'t> Parser<'t> {
         Some(ResourceType { kind, parens, args })
     }
 
-    fn state_variable_type(&mut self, kind: StateVariableKind) -> Option<StateVariableType> {
+    fn state_variable_type(&mut self, kind: StateVariableKind) -> Option<StateVariableType<'t>> {
         self.expect(TokenKind::LParen, "`(` before the value signatures")?;
         let mut signatures = Vec::new();
         if !self.at(TokenKind::RParen) {
@@ -776,7 +776,7 @@ impl<'t> Parser<'t> {
         })
     }
 
-    fn value_signature(&mut self) -> Option<ValueSignature> {
+    fn value_signature(&mut self) -> Option<ValueSignature<'t>> {
         let name = self.expect_ident("a value name")?;
         self.expect(TokenKind::LParen, "`(`")?;
         let mut param_types = SmallVec::new();
@@ -798,7 +798,7 @@ impl<'t> Parser<'t> {
         })
     }
 
-    fn value_decl(&mut self) -> Option<ValueDecl> {
+    fn value_decl(&mut self) -> Option<ValueDecl<'t>> {
         let kw = self.bump().span;
         let head = self.decision()?;
         if !self.at(TokenKind::LBracket) {
@@ -820,7 +820,7 @@ impl<'t> Parser<'t> {
         })
     }
 
-    fn meets_block(&mut self) -> Option<MeetsBlock> {
+    fn meets_block(&mut self) -> Option<MeetsBlock<'t>> {
         let kw = self.bump().span;
         let open = self.expect(TokenKind::LBrace, "`{`")?;
         self.elements.clear();
@@ -863,7 +863,7 @@ impl<'t> Parser<'t> {
         })
     }
 
-    fn component(&mut self) -> Option<Component> {
+    fn component(&mut self) -> Option<Component<'t>> {
         let kw = self.bump().span;
         let name = self.expect_ident("the component's name")?;
         let open = self.expect(TokenKind::LBrace, "`{`")?;
@@ -892,7 +892,7 @@ impl<'t> Parser<'t> {
         })
     }
 
-    fn timeline(&mut self) -> Option<Timeline> {
+    fn timeline(&mut self) -> Option<Timeline<'t>> {
         let kind_id = self.ident();
         let Some(kind) = TimelineKind::from_keyword(&kind_id.text) else {
             let d = Diagnostic::error(
@@ -930,7 +930,7 @@ impl<'t> Parser<'t> {
         })
     }
 
-    fn synchronize(&mut self) -> Option<Synchronize> {
+    fn synchronize(&mut self) -> Option<Synchronize<'t>> {
         let kw = self.bump().span;
         let component = self.expect_ident("the component's name")?;
         self.expect(TokenKind::Dot, "`.` between component and timeline")?;
@@ -972,7 +972,7 @@ impl<'t> Parser<'t> {
         })
     }
 
-    fn sync_rule(&mut self) -> Option<SyncRule> {
+    fn sync_rule(&mut self) -> Option<SyncRule<'t>> {
         let kw = self.bump().span;
         let trigger = self.decision()?;
         let open = self.expect(TokenKind::LBrace, "`{` opening the rule's body")?;
@@ -988,7 +988,7 @@ impl<'t> Parser<'t> {
 
     // ---- problem ------------------------------------------------------------------------
 
-    fn problem(&mut self) -> Option<Problem> {
+    fn problem(&mut self) -> Option<Problem<'t>> {
         let kw = self.bump().span;
         let name = self.expect_ident("the problem's name");
         let header = (|| {
@@ -1023,7 +1023,7 @@ impl<'t> Parser<'t> {
     // ---- statements ---------------------------------------------------------------------
 
     /// Statements up to and including the `}` closing `open`.
-    fn statements(&mut self, block: Block, open: Span, what: &str) -> Vec<Statement> {
+    fn statements(&mut self, block: Block, open: Span, what: &str) -> Vec<Statement<'t>> {
         let mut out = Vec::new();
         loop {
             let ends = self.nth(0).is_none()
@@ -1088,7 +1088,7 @@ impl<'t> Parser<'t> {
         self.push(d);
     }
 
-    fn statement(&mut self, block: Block) -> Option<Statement> {
+    fn statement(&mut self, block: Block) -> Option<Statement<'t>> {
         use TokenKind::*;
         if self.at_constraint_start() {
             return self.constraint().map(Statement::Constraint);
@@ -1142,7 +1142,7 @@ impl<'t> Parser<'t> {
         }
     }
 
-    fn relation(&mut self, from: Option<Ident>) -> Option<RelationStmt> {
+    fn relation(&mut self, from: Option<Ident<'t>>) -> Option<RelationStmt<'t>> {
         let kw = self.bump();
         let Keyword::Relation(kind) = kw.keyword else {
             return None;
@@ -1163,7 +1163,7 @@ impl<'t> Parser<'t> {
         })
     }
 
-    fn token_decl(&mut self) -> Option<TokenDecl> {
+    fn token_decl(&mut self) -> Option<TokenDecl<'t>> {
         let label = self.ident();
         let flags = if self.at(TokenKind::Lt) {
             Some(self.flag_list()?)
@@ -1213,7 +1213,7 @@ impl<'t> Parser<'t> {
     // ---- small pieces -------------------------------------------------------------------
 
     /// `[<flags>] Name(args)`
-    fn decision(&mut self) -> Option<Decision> {
+    fn decision(&mut self) -> Option<Decision<'t>> {
         let start = self.cur_span().start;
         let flags = if self.at(TokenKind::Lt) {
             Some(self.flag_list()?)
@@ -1243,7 +1243,7 @@ impl<'t> Parser<'t> {
         })
     }
 
-    fn arg(&mut self) -> Option<Arg> {
+    fn arg(&mut self) -> Option<Arg<'t>> {
         if !self.at(TokenKind::Var) {
             let mut d = self.expected_diag("a `?variable`");
             if self.at(TokenKind::Ident) || self.at(TokenKind::Int) {
@@ -1268,15 +1268,15 @@ impl<'t> Parser<'t> {
         })
     }
 
-    fn var(&mut self) -> Var {
+    fn var(&mut self) -> Var<'t> {
         let t = self.bump();
         Var {
             span: t.span,
-            text: CompactString::from(t.span.text(self.text)),
+            text: t.span.text(self.text),
         }
     }
 
-    fn literal(&mut self) -> Option<Literal> {
+    fn literal(&mut self) -> Option<Literal<'t>> {
         if self.at(TokenKind::Ident) && !self.at_kw(Keyword::Inf) {
             return Some(Literal::Name(self.ident()));
         }
@@ -1284,7 +1284,7 @@ impl<'t> Parser<'t> {
             .map(Literal::Number)
     }
 
-    fn flag_list(&mut self) -> Option<FlagList> {
+    fn flag_list(&mut self) -> Option<FlagList<'t>> {
         let open = self.bump().span;
         let mut flags = smallvec::smallvec![self.flag("a flag")?];
         while self.eat(TokenKind::Comma).is_some() {
@@ -1301,7 +1301,7 @@ impl<'t> Parser<'t> {
         })
     }
 
-    fn flag(&mut self, what: &str) -> Option<Flag> {
+    fn flag(&mut self, what: &str) -> Option<Flag<'t>> {
         match self.nth_kind(0) {
             Some(TokenKind::Ident) => Some(Flag::Name(self.ident())),
             Some(TokenKind::Bang) => Some(Flag::Bang(self.bump().span)),
@@ -1370,7 +1370,7 @@ impl<'t> Parser<'t> {
         })
     }
 
-    fn constraint(&mut self) -> Option<ParamConstraint> {
+    fn constraint(&mut self) -> Option<ParamConstraint<'t>> {
         let start = self.cur_span().start;
         let lhs = self.expr()?;
         let op = match self.nth_kind(0) {
@@ -1397,7 +1397,7 @@ impl<'t> Parser<'t> {
     }
 
     /// `term ((+|-) term)*`
-    fn expr(&mut self) -> Option<Expr> {
+    fn expr(&mut self) -> Option<Expr<'t>> {
         let start = self.cur_span().start;
         let mut terms = smallvec::smallvec![self.term(false)?];
         while matches!(self.nth_kind(0), Some(TokenKind::Plus | TokenKind::Minus)) {
@@ -1410,7 +1410,7 @@ impl<'t> Parser<'t> {
     }
 
     /// `[sign] (n * ?x | n | INF | ?x | name)`; `joined` terms always start with their sign.
-    fn term(&mut self, joined: bool) -> Option<Term> {
+    fn term(&mut self, joined: bool) -> Option<Term<'t>> {
         let start = self.cur_span().start;
         let sign = self.sign();
         debug_assert!(!joined || sign.is_some());
@@ -1450,7 +1450,7 @@ impl<'t> Parser<'t> {
 mod tests {
     use super::*;
 
-    fn ok(text: &str) -> SourceFile {
+    fn ok(text: &str) -> SourceFile<'_> {
         let p = parse(text);
         assert!(p.diagnostics.is_empty(), "{:#?}", p.diagnostics);
         p.file
@@ -1544,9 +1544,8 @@ mod tests {
                 k.keyword()
             ));
         }
-        let f = ok(&format!(
-            "DOMAIN D {{ SYNCHRONIZE C.t {{ VALUE V() {{ {body} }} }} }}"
-        ));
+        let text = format!("DOMAIN D {{ SYNCHRONIZE C.t {{ VALUE V() {{ {body} }} }} }}");
+        let f = ok(&text);
         let DomainItem::Synchronize(s) = &f.domain.unwrap().items[0] else {
             panic!()
         };
@@ -1581,7 +1580,7 @@ mod tests {
             .items
             .iter()
             .filter_map(|i| match i {
-                DomainItem::Component(c) => Some(c.name.text.as_str()),
+                DomainItem::Component(c) => Some(c.name.text),
                 _ => None,
             })
             .collect();

@@ -39,7 +39,7 @@ fn malformed_inputs_are_diagnosed() {
             );
             let p = parse(&text);
             assert!(p.has_errors(), "{name}: no error reported");
-            let file = SourceFile::new(name.clone(), text);
+            let file = SourceFile::new(name.clone(), text.clone());
             let rendered = render_text(&p.diagnostics, &file);
             let stem = path.file_stem().unwrap().to_string_lossy().into_owned();
             let ext = path.extension().unwrap().to_string_lossy().into_owned();
@@ -54,7 +54,7 @@ fn json_rendering_of_several_errors() {
         PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/data/syntax/multiple_errors.ddl");
     let text = std::fs::read_to_string(path).unwrap();
     let p = parse(&text);
-    let file = SourceFile::new("multiple_errors.ddl", text);
+    let file = SourceFile::new("multiple_errors.ddl", text.clone());
     let json = serde_json::to_string_pretty(&render_json(&p.diagnostics, &file)).unwrap();
     let mut settings = insta::Settings::clone_current();
     settings.set_prepend_module_to_snapshot(false);
