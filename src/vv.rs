@@ -25,7 +25,7 @@ use std::time::Instant;
 use domain_lang::model::Domain;
 use planner::plan::{Plan, RequirementLink, TimePointId};
 use planner::temporal::{is_dc, Algorithm, Stnu};
-use planner::time::Interval;
+use planner::time::{Bound, Interval};
 use tga::game::{solve, solve_time_optimal, SolveOptions, TimeBound, Verdict};
 use tga::model::Network;
 
@@ -215,7 +215,7 @@ pub fn with_makespan_deadline(plan: &Plan, deadline: i64) -> Plan {
         bounded.network.requirements.push(RequirementLink {
             from: TimePointId::ORIGIN,
             to: start,
-            bounds: Interval::new(0, deadline),
+            bounds: Interval::new(Bound::ZERO, Bound::Finite(deadline)),
         });
     }
     bounded

@@ -224,8 +224,8 @@ fn executive_rejects_observations_the_plan_does_not_allow() {
     };
     let start = exec.schedule()[token.start.index()].unwrap();
     assert_eq!(start % k, 0, "started on a whole unit in this plan");
-    let min = token.duration.lo.finite().unwrap();
-    let max = token.duration.hi.finite().unwrap();
+    let min = token.duration.lb.as_finite().unwrap();
+    let max = token.duration.ub.as_finite().unwrap();
     let at = |d: i64| Observation {
         kind: ObservationKind::Ended,
         token: token.id,
@@ -287,9 +287,9 @@ fn executive_rejects_observations_the_plan_does_not_allow() {
     let w = c
         .plan()
         .tokens()
-        .find(|t| t.role == TokenRole::Observation && t.end_window.lo == t.end_window.hi)
+        .find(|t| t.role == TokenRole::Observation && t.end_window.lb == t.end_window.ub)
         .unwrap();
-    let fixed = w.end_window.lo.finite().unwrap();
+    let fixed = w.end_window.lb.as_finite().unwrap();
     early
         .observe(Observation {
             kind: ObservationKind::WindowClosed,
@@ -717,8 +717,8 @@ mod executive_properties {
                         // Accepted: within the plan's duration of its activation.
                         let ta = real(c, &e, l.activation.index()).expect("activation happened");
                         let d = b * k - ta;
-                        prop_assert!(l.bounds.lo.finite().map_or(true, |lo| d >= lo * k), "{d}");
-                        prop_assert!(l.bounds.hi.finite().map_or(true, |hi| d <= hi * k), "{d}");
+                        prop_assert!(l.bounds.lb.as_finite().map_or(true, |lo| d >= lo * k), "{d}");
+                        prop_assert!(l.bounds.ub.as_finite().map_or(true, |hi| d <= hi * k), "{d}");
                         prop_assert!(before[p.index()].is_none());
                     }
                     (Ok(()), None) => {
@@ -733,10 +733,10 @@ mod executive_properties {
                     if before[p.index()].is_none() && b * k >= e.now() {
                         if let Some(ta) = real(c, &e, l.activation.index()) {
                             let d = b * k - ta;
-                            if l.bounds.lo.finite().is_some_and(|lo| d < lo * k) {
+                            if l.bounds.lb.as_finite().is_some_and(|lo| d < lo * k) {
                                 prop_assert!(rej.rule.contains("too early"), "{rej}");
                             }
-                            if l.bounds.hi.finite().is_some_and(|hi| d > hi * k) {
+                            if l.bounds.ub.as_finite().is_some_and(|hi| d > hi * k) {
                                 prop_assert!(rej.rule.contains("too late"), "{rej}");
                             }
                         }

@@ -21,7 +21,9 @@ pub const MAX_FINITE: i64 = 1_000_000_000_000_000;
 pub enum Bound {
     /// Minus infinity.
     NegInf,
-    /// A finite value, `|v| <= MAX_FINITE`.
+    /// A finite value: `|v| <= MAX_FINITE` for every value the front end builds. Values derived
+    /// later (a plan's distance between two times can reach `2 * MAX_FINITE`) may lie beyond;
+    /// each operation says how it treats them.
     Finite(i64),
     /// Plus infinity.
     PosInf,
@@ -58,6 +60,17 @@ impl Bound {
             (Bound::PosInf, Bound::NegInf) | (Bound::NegInf, Bound::PosInf) => None,
             (Bound::PosInf, _) | (_, Bound::PosInf) => Some(Bound::PosInf),
             (Bound::NegInf, _) | (_, Bound::NegInf) => Some(Bound::NegInf),
+        }
+    }
+
+    /// `-self`; `None` only for `Finite(i64::MIN)`, which has no negation. Negation maps
+    /// `[-MAX_FINITE, MAX_FINITE]` onto itself, so unlike [`Bound::checked_add`] it needs no
+    /// range check, and it negates any other finite `i64` exactly.
+    pub fn checked_neg(self) -> Option<Bound> {
+        match self {
+            Bound::NegInf => Some(Bound::PosInf),
+            Bound::Finite(v) => v.checked_neg().map(Bound::Finite),
+            Bound::PosInf => Some(Bound::NegInf),
         }
     }
 }
@@ -157,6 +170,15 @@ impl Interval {
             ub: self.ub.min(other.ub),
         }
     }
+
+    /// `[-ub, -lb]`: the interval of `x - y` when `self` is the interval of `y - x`; `None`
+    /// when a bound is `Finite(i64::MIN)` (see [`Bound::checked_neg`]).
+    pub fn checked_neg(&self) -> Option<Interval> {
+        Some(Interval {
+            lb: self.ub.checked_neg()?,
+            ub: self.lb.checked_neg()?,
+        })
+    }
 }
 
 impl fmt::Display for Interval {
@@ -199,6 +221,20 @@ mod tests {
             Bound::Finite(MAX_FINITE).checked_add(Bound::Finite(1)),
             None,
             "finite overflow past MAX_FINITE is reported, not clamped"
+        );
+    }
+
+    #[test]
+    fn negation_of_intervals() {
+        assert_eq!(
+            Interval::new(Bound::Finite(5), Bound::PosInf).checked_neg(),
+            Some(Interval::new(Bound::NegInf, Bound::Finite(-5)))
+        );
+        assert_eq!(Interval::ANY.checked_neg(), Some(Interval::ANY));
+        assert_eq!(Bound::Finite(i64::MIN).checked_neg(), None);
+        assert_eq!(
+            Interval::new(Bound::Finite(i64::MIN), Bound::ZERO).checked_neg(),
+            None
         );
     }
 
@@ -248,6 +284,21 @@ mod tests {
         fn neg_is_involution_and_reverses_order(a in bound(), b in bound()) {
             prop_assert_eq!(-(-a), a);
             prop_assert_eq!(a <= b, -b <= -a);
+            prop_assert_eq!(a.checked_neg(), Some(-a));
+        }
+
+        #[test]
+        fn checked_neg_of_any_i64(v in any::<i64>(), w in any::<i64>()) {
+            let (a, b) = (Bound::Finite(v), Bound::Finite(w));
+            prop_assert_eq!(a.checked_neg(), v.checked_neg().map(Bound::Finite));
+            let i = Interval::new(a, b);
+            match (v.checked_neg(), w.checked_neg()) {
+                (Some(nv), Some(nw)) => prop_assert_eq!(
+                    i.checked_neg(),
+                    Some(Interval::new(Bound::Finite(nw), Bound::Finite(nv)))
+                ),
+                _ => prop_assert_eq!(i.checked_neg(), None),
+            }
         }
     }
 }

@@ -13,7 +13,7 @@ use std::fmt;
 use serde::{Deserialize, Serialize};
 use thiserror::Error;
 
-use crate::time::{ExtTime, Interval};
+use crate::time::{Bound, Interval, PlanInterval};
 
 /// Identifier of the `plan` JSON format, stored in [`Plan::format`].
 pub const PLAN_FORMAT: &str = "keen-plan/1";
@@ -118,10 +118,13 @@ pub struct Token {
     /// End time point (the next token's start on the same timeline).
     pub end: TimePointId,
     /// Start window `[earliest, latest]` (absolute times) after propagation.
+    #[serde(with = "crate::time::interval_json")]
     pub start_window: Interval,
     /// End window `[earliest, latest]` after propagation.
+    #[serde(with = "crate::time::interval_json")]
     pub end_window: Interval,
     /// Duration bounds `[min, max]`.
+    #[serde(with = "crate::time::interval_json")]
     pub duration: Interval,
 }
 
@@ -177,6 +180,7 @@ pub struct RequirementLink {
     /// Target point.
     pub to: TimePointId,
     /// Bounds on `to − from`.
+    #[serde(with = "crate::time::interval_json")]
     pub bounds: Interval,
 }
 
@@ -189,6 +193,7 @@ pub struct ContingentLink {
     /// The point nature fixes.
     pub contingent: TimePointId,
     /// Bounds on `contingent − activation` (finite for a well-formed STNU).
+    #[serde(with = "crate::time::interval_json")]
     pub bounds: Interval,
 }
 
@@ -240,6 +245,7 @@ pub struct Relation {
     /// Which point of `to`.
     pub to_point: Endpoint,
     /// Bounds on `to.to_point − from.from_point`.
+    #[serde(with = "crate::time::interval_json")]
     pub bounds: Interval,
     /// Where it comes from (a synchronization rule, a problem relation, an import).
     #[serde(default, skip_serializing_if = "String::is_empty")]
@@ -436,13 +442,13 @@ impl Plan {
             net.add_requirement(
                 T(l.from.0),
                 T(l.to.0),
-                l.bounds.lo.finite(),
-                l.bounds.hi.finite(),
+                l.bounds.lb.as_finite(),
+                l.bounds.ub.as_finite(),
             )
             .map_err(|e| e.to_string())?;
         }
         for l in &self.network.contingents {
-            let (Some(lo), Some(hi)) = (l.bounds.lo.finite(), l.bounds.hi.finite()) else {
+            let (Some(lo), Some(hi)) = (l.bounds.lb.as_finite(), l.bounds.ub.as_finite()) else {
                 return Ok(None);
             };
             net.add_contingent(T(l.activation.0), T(l.contingent.0), lo, hi)
@@ -507,9 +513,9 @@ impl fmt::Display for Plan {
                     "  #{:<3} {:<width$}  start {:<14} end {:<14} dur {:<14} {ctl:<14} {role}{label}",
                     t.id.0,
                     t.display_value(),
-                    t.start_window.to_string(),
-                    t.end_window.to_string(),
-                    t.duration.to_string(),
+                    PlanInterval(t.start_window).to_string(),
+                    PlanInterval(t.end_window).to_string(),
+                    PlanInterval(t.duration).to_string(),
                 )?;
             }
         }
@@ -518,11 +524,11 @@ impl fmt::Display for Plan {
 }
 
 /// A time window text helper used by exporters: `[lo,hi]` with `infty` for +∞.
-pub(crate) fn plan2tiga_bound(t: ExtTime) -> String {
+pub(crate) fn plan2tiga_bound(t: Bound) -> String {
     match t {
-        ExtTime::Fin(v) => v.to_string(),
-        ExtTime::PosInf => "infty".into(),
-        ExtTime::NegInf => "-infty".into(),
+        Bound::Finite(v) => v.to_string(),
+        Bound::PosInf => "infty".into(),
+        Bound::NegInf => "-infty".into(),
     }
 }
 
@@ -548,22 +554,22 @@ pub(crate) mod tests {
         p.network.requirements.push(RequirementLink {
             from: TimePointId::ORIGIN,
             to: s0,
-            bounds: Interval::point(0),
+            bounds: Interval::ZERO,
         });
         p.network.contingents.push(ContingentLink {
             activation: s0,
             contingent: e0,
-            bounds: Interval::new(10, 20),
+            bounds: Interval::finite(10, 20),
         });
         p.network.requirements.push(RequirementLink {
             from: e0,
             to: e1,
-            bounds: Interval::at_least(1),
+            bounds: Interval::new(Bound::Finite(1), Bound::PosInf),
         });
         p.network.requirements.push(RequirementLink {
             from: TimePointId::ORIGIN,
             to: e1,
-            bounds: Interval::point(100),
+            bounds: Interval::finite(100, 100),
         });
         p.timelines.push(Timeline {
             component: "A".into(),
@@ -579,9 +585,9 @@ pub(crate) mod tests {
                     label: None,
                     start: s0,
                     end: e0,
-                    start_window: Interval::point(0),
-                    end_window: Interval::new(10, 20),
-                    duration: Interval::new(10, 20),
+                    start_window: Interval::ZERO,
+                    end_window: Interval::finite(10, 20),
+                    duration: Interval::finite(10, 20),
                 },
                 Token {
                     id: TokenId(1),
@@ -597,9 +603,9 @@ pub(crate) mod tests {
                     label: Some("g0".into()),
                     start: e0,
                     end: e1,
-                    start_window: Interval::new(10, 20),
-                    end_window: Interval::point(100),
-                    duration: Interval::at_least(1),
+                    start_window: Interval::finite(10, 20),
+                    end_window: Interval::finite(100, 100),
+                    duration: Interval::new(Bound::Finite(1), Bound::PosInf),
                 },
             ],
         });
@@ -608,7 +614,7 @@ pub(crate) mod tests {
             from_point: Endpoint::Start,
             to: TokenRef::Origin,
             to_point: Endpoint::Start,
-            bounds: Interval::point(0),
+            bounds: Interval::ZERO,
             reason: "test".into(),
         });
         p

@@ -50,7 +50,7 @@ use crate::plan::{
     plan2tiga_bound, ContingentLink, Controllability, Endpoint, ParamValue, Plan, Relation,
     RequirementLink, TimePoint, TimePointId, Timeline, Token, TokenId, TokenRef, TokenRole,
 };
-use crate::time::{ExtTime, Interval};
+use crate::time::{Bound, Interval};
 
 /// An error in a plan2tiga text, with its 1-based line and column.
 #[derive(Debug, Error, PartialEq, Eq)]
@@ -225,17 +225,17 @@ impl Lexer {
             _ => self.err(what),
         }
     }
-    fn bound(&mut self) -> Result<ExtTime, ParseError> {
+    fn bound(&mut self) -> Result<Bound, ParseError> {
         match self.peek().clone() {
             Tok::Ident(s) if is_infinity(&s) => {
                 self.next();
                 Ok(if s.starts_with('-') {
-                    ExtTime::NegInf
+                    Bound::NegInf
                 } else {
-                    ExtTime::PosInf
+                    Bound::PosInf
                 })
             }
-            Tok::Number(_) => Ok(ExtTime::Fin(self.integer("a bound")?)),
+            Tok::Number(_) => Ok(Bound::Finite(self.integer("a bound")?)),
             _ => self.err("a bound (an integer or `infty`)"),
         }
     }
@@ -245,7 +245,7 @@ impl Lexer {
         self.punct(',')?;
         let hi = self.bound()?;
         self.punct(']')?;
-        Ok(Interval { lo, hi })
+        Ok(Interval::new(lo, hi))
     }
 }
 
@@ -410,7 +410,7 @@ type Prim = (bool, Endpoint, Endpoint, Interval);
 fn relation_semantics(name: &str, bounds: &[Interval]) -> Result<Vec<Prim>, String> {
     use Endpoint::{End as E, Start as S};
     let norm = name.to_ascii_lowercase().replace('-', "_");
-    let dflt = Interval::at_least(0);
+    let dflt = Interval::NON_NEGATIVE;
     let one = |b: &[Interval]| -> Result<Interval, String> {
         match b {
             [] => Ok(dflt),
@@ -447,11 +447,11 @@ fn relation_semantics(name: &str, bounds: &[Interval]) -> Result<Vec<Prim>, Stri
         "after" => vec![(true, S, E, one(bounds)?)],
         "meets" => {
             none(bounds)?;
-            vec![(false, E, S, Interval::point(0))]
+            vec![(false, E, S, Interval::ZERO)]
         }
         "met_by" => {
             none(bounds)?;
-            vec![(true, S, E, Interval::point(0))]
+            vec![(true, S, E, Interval::ZERO)]
         }
         "during" => {
             let (a, b) = two(bounds)?;
@@ -463,7 +463,7 @@ fn relation_semantics(name: &str, bounds: &[Interval]) -> Result<Vec<Prim>, Stri
         }
         "equals" => {
             none(bounds)?;
-            vec![(false, S, S, Interval::point(0)), (false, E, E, Interval::point(0))]
+            vec![(false, S, S, Interval::ZERO), (false, E, E, Interval::ZERO)]
         }
         _ => {
             return Err(format!(
@@ -499,7 +499,7 @@ pub fn parse(text: &str) -> Result<Plan, ParseError> {
             .iter()
             .chain(&observed)
             .flat_map(|t| &t.tokens)
-            .filter_map(|t| t.end.hi.finite().or(t.end.lo.finite()))
+            .filter_map(|t| t.end.ub.as_finite().or(t.end.lb.as_finite()))
             .max()
             .unwrap_or(0)
     });
@@ -515,10 +515,10 @@ pub fn parse(text: &str) -> Result<Plan, ParseError> {
         plan.network.requirements.push(RequirementLink {
             from: TimePointId::ORIGIN,
             to: start,
-            bounds: Interval::point(0),
+            bounds: Interval::ZERO,
         });
         let mut prev_end = start;
-        let mut prev_window = Interval::point(0);
+        let mut prev_window = Interval::ZERO;
         let mut tokens = Vec::new();
         for rt in raw.tokens {
             let id = TokenId(next_id);
@@ -737,10 +737,10 @@ pub fn export(plan: &Plan) -> Result<String, ExportError> {
                     out,
                     "      token {}{tag} {{ {v} [{},{}] [{},{}] }}",
                     t.id.0,
-                    plan2tiga_bound(t.end_window.lo),
-                    plan2tiga_bound(t.end_window.hi),
-                    plan2tiga_bound(t.duration.lo),
-                    plan2tiga_bound(t.duration.hi)
+                    plan2tiga_bound(t.end_window.lb),
+                    plan2tiga_bound(t.end_window.ub),
+                    plan2tiga_bound(t.duration.lb),
+                    plan2tiga_bound(t.duration.ub)
                 );
             }
             let _ = writeln!(out, "    }}");
@@ -773,8 +773,8 @@ pub fn export(plan: &Plan) -> Result<String, ExportError> {
                     out,
                     "    {} {rel} [{},{}] {}",
                     name_of(from),
-                    plan2tiga_bound(b.lo),
-                    plan2tiga_bound(b.hi),
+                    plan2tiga_bound(b.lb),
+                    plan2tiga_bound(b.ub),
                     name_of(to)
                 );
             }
@@ -806,20 +806,20 @@ mod tests {
             ]
         );
         assert_eq!(comm.controllability, Controllability::Uncontrollable);
-        assert_eq!(comm.start_window, Interval::new(10, 20));
-        assert_eq!(comm.end_window, Interval::new(40, 50));
+        assert_eq!(comm.start_window, Interval::finite(10, 20));
+        assert_eq!(comm.end_window, Interval::finite(40, 50));
         let vis = &p.timelines[1].tokens[0];
         assert!(p.timelines[1].external && vis.role == TokenRole::Observation);
         assert!(p.network.contingents.iter().any(|c| c.contingent == vis.end
             && c.activation == TimePointId::ORIGIN
-            && c.bounds == Interval::new(10, 40)));
+            && c.bounds == Interval::finite(10, 40)));
         assert!(p
             .network
             .contingents
             .iter()
             .any(|c| c.contingent == comm.end
                 && c.activation == comm.start
-                && c.bounds == Interval::new(20, 40)));
+                && c.bounds == Interval::finite(20, 40)));
         // `before` and `starts_before … 0` become primitive relations and requirement links.
         assert_eq!(p.relations.len(), 2);
         assert_eq!(p.relations[1].to, TokenRef::Origin);

@@ -47,11 +47,10 @@ use domain_lang::model::{
     ProblemTokenId, SyncParam, TimelineId, TransitionParam, ValueId,
 };
 use domain_lang::relation::Point;
-use domain_lang::time::{Bound, Interval as MInterval};
 use serde::Serialize;
 
 use crate::plan::{Controllability, Plan, TimePointId, Token, TokenId, TokenRole};
-use crate::time::{ExtTime, Interval};
+use crate::time::{Bound, Interval, PlanInterval};
 
 /// What a violation is about.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize)]
@@ -153,8 +152,8 @@ impl Distances {
         for i in 0..n {
             d[i * n + i] = Some(0);
         }
-        let mut tighten = |x: TimePointId, y: TimePointId, w: ExtTime| {
-            if let ExtTime::Fin(w) = w {
+        let mut tighten = |x: TimePointId, y: TimePointId, w: Bound| {
+            if let Bound::Finite(w) = w {
                 let c = &mut d[x.index() * n + y.index()];
                 if c.is_none_or(|c| w < c) {
                     *c = Some(w);
@@ -162,8 +161,8 @@ impl Distances {
             }
         };
         let mut add = |x: TimePointId, y: TimePointId, b: Interval| {
-            tighten(x, y, b.hi);
-            if let Some(neg) = b.lo.checked_neg() {
+            tighten(x, y, b.ub);
+            if let Some(neg) = b.lb.checked_neg() {
                 tighten(y, x, neg);
             }
         };
@@ -204,26 +203,14 @@ impl Distances {
     /// The implied interval of `y − x`.
     fn implied(&self, x: TimePointId, y: TimePointId) -> Interval {
         Interval {
-            lo: self.get(y, x).map_or(ExtTime::NegInf, |v| ExtTime::Fin(-v)),
-            hi: self.get(x, y).map_or(ExtTime::PosInf, ExtTime::Fin),
+            lb: self.get(y, x).map_or(Bound::NegInf, |v| Bound::Finite(-v)),
+            ub: self.get(x, y).map_or(Bound::PosInf, Bound::Finite),
         }
     }
 
     /// Whether `y − x ∈ bounds` holds in every schedule.
-    fn entails(&self, x: TimePointId, y: TimePointId, bounds: MInterval) -> bool {
-        conv(bounds).contains_interval(&self.implied(x, y))
-    }
-}
-
-fn conv(i: MInterval) -> Interval {
-    let c = |b: Bound| match b {
-        Bound::NegInf => ExtTime::NegInf,
-        Bound::Finite(v) => ExtTime::Fin(v),
-        Bound::PosInf => ExtTime::PosInf,
-    };
-    Interval {
-        lo: c(i.lb),
-        hi: c(i.ub),
+    fn entails(&self, x: TimePointId, y: TimePointId, bounds: Interval) -> bool {
+        bounds.includes(&self.implied(x, y))
     }
 }
 
@@ -425,7 +412,7 @@ impl Checker<'_> {
                 continue;
             };
             let s = self.dist.implied(origin, first.start);
-            if s != Interval::point(0) {
+            if s != Interval::ZERO {
                 self.out.push(Violation {
                     kind: ViolationKind::Timeline,
                     token: Some(first.id),
@@ -433,24 +420,24 @@ impl Checker<'_> {
                     message: format!(
                         "first token of {} starts in {} (relative to the origin), not exactly at 0",
                         tl.qualified_name(),
-                        s
+                        PlanInterval(s)
                     ),
                 });
             }
             let e = self.dist.implied(origin, last.end);
-            if e.lo < ExtTime::Fin(h) {
+            if e.lb < Bound::Finite(h) {
                 self.out.push(Violation {
                     kind: ViolationKind::Timeline,
                     token: Some(last.id),
                     rule: None,
-                    message: format!("last token of {} ends in {} (relative to the origin), not surely at or after the horizon {h}", tl.qualified_name(), e),
+                    message: format!("last token of {} ends in {} (relative to the origin), not surely at or after the horizon {h}", tl.qualified_name(), PlanInterval(e)),
                 });
             }
         }
         for (ti, tl) in self.plan.timelines.iter().enumerate() {
             for pair in tl.tokens.windows(2) {
                 if pair[0].end != pair[1].start
-                    && self.dist.implied(pair[0].end, pair[1].start) != Interval::point(0)
+                    && self.dist.implied(pair[0].end, pair[1].start) != Interval::ZERO
                 {
                     self.out.push(Violation {
                         kind: ViolationKind::Timeline,
@@ -461,7 +448,7 @@ impl Checker<'_> {
                             pair[1].id.0,
                             self.plan.timelines[ti].qualified_name(),
                             pair[0].id.0,
-                            self.dist.implied(pair[0].end, pair[1].start)
+                            PlanInterval(self.dist.implied(pair[0].end, pair[1].start))
                         ),
                     });
                 }
@@ -474,18 +461,24 @@ impl Checker<'_> {
         let pt = &self.domain.param_types[ty];
         match (&pt.kind, p) {
             (ParamTypeKind::Numeric { range }, P::Int(v)) => {
-                if conv(*range).contains(ExtTime::Fin(*v)) {
+                if range.contains(Bound::Finite(*v)) {
                     Ok(Arg::Known(m::ParamValue::Number(*v)))
                 } else {
-                    Err(format!("{v} is outside {} = {}", pt.name, conv(*range)))
+                    Err(format!(
+                        "{v} is outside {} = {}",
+                        pt.name,
+                        PlanInterval(*range)
+                    ))
                 }
             }
             (ParamTypeKind::Numeric { range }, P::Range { lo, hi }) => {
-                if lo > hi || !conv(*range).contains_interval(&Interval::new(*lo, *hi)) {
+                if lo > hi
+                    || !range.includes(&Interval::new(Bound::Finite(*lo), Bound::Finite(*hi)))
+                {
                     return Err(format!(
                         "{lo}..{hi} is not inside {} = {}",
                         pt.name,
-                        conv(*range)
+                        PlanInterval(*range)
                     ));
                 }
                 let n = hi.checked_sub(*lo).and_then(|d| usize::try_from(d).ok());
@@ -612,7 +605,9 @@ impl Checker<'_> {
                             token: Some(t.id),
                             rule: None,
                             message: format!(
-                                "stored {what} {stored} but the network implies {implied}"
+                                "stored {what} {} but the network implies {}",
+                                PlanInterval(stored),
+                                PlanInterval(implied)
                             ),
                         });
                     }
@@ -635,9 +630,9 @@ impl Checker<'_> {
                                 rule: Some(val.name.clone()),
                                 message: format!(
                                     "duration can be anywhere in {} but {} requires {}",
-                                    du,
+                                    PlanInterval(du),
                                     val.name,
-                                    conv(val.duration)
+                                    PlanInterval(val.duration)
                                 ),
                             });
                         }
@@ -666,7 +661,7 @@ impl Checker<'_> {
                             })
                             .flatten();
                         let expected =
-                            conv(fact_window.map_or(val.duration, |w| val.duration.intersect(&w)));
+                            fact_window.map_or(val.duration, |w| val.duration.intersect(&w));
                         match contingent {
                             Some(c) if c.activation == t.start && c.bounds == expected => {}
                             Some(c) => self.out.push(Violation {
@@ -674,8 +669,11 @@ impl Checker<'_> {
                                 token: Some(t.id),
                                 rule: Some(val.name.clone()),
                                 message: format!(
-                                    "contingent link t{}→t{} {} should run from the token's start over {expected}",
-                                    c.activation.0, c.contingent.0, c.bounds
+                                    "contingent link t{}→t{} {} should run from the token's start over {}",
+                                    c.activation.0,
+                                    c.contingent.0,
+                                    PlanInterval(c.bounds),
+                                    PlanInterval(expected)
                                 ),
                             }),
                             None => self.out.push(Violation {
@@ -801,8 +799,8 @@ impl Checker<'_> {
                     message: format!(
                         "{} (start {}, end {}) satisfies no rule: {}",
                         t.display_value(),
-                        t.start_window,
-                        t.end_window,
+                        PlanInterval(t.start_window),
+                        PlanInterval(t.end_window),
                         reasons.join("; ")
                     ),
                 });
@@ -883,8 +881,8 @@ impl Checker<'_> {
                         tc.from.token,
                         tc.to.point,
                         tc.to.token,
-                        conv(tc.bounds),
-                        self.dist.implied(px, py)
+                        PlanInterval(tc.bounds),
+                        PlanInterval(self.dist.implied(px, py))
                     );
                     good = false;
                     break;
@@ -957,9 +955,9 @@ impl Checker<'_> {
                     pt.label,
                     self.domain.timeline_name(pt.timeline),
                     self.domain.values[pt.value].name,
-                    conv(pt.window.start),
-                    conv(pt.window.end),
-                    conv(pt.window.duration),
+                    PlanInterval(pt.window.start),
+                    PlanInterval(pt.window.end),
+                    PlanInterval(pt.window.duration),
                     deepest.1
                 ),
             });
@@ -993,13 +991,13 @@ impl Checker<'_> {
             }
             let t = self.tok(c);
             let o = TimePointId::ORIGIN;
-            let origin_shift = |i: MInterval| -> MInterval {
+            let origin_shift = |i: Interval| -> Interval {
                 // Windows are absolute; the network is relative to the plan origin.
                 let sh = |b: Bound| match b {
                     Bound::Finite(v) => Bound::Finite(v - self.plan.origin),
                     other => other,
                 };
-                MInterval {
+                Interval {
                     lb: sh(i.lb),
                     ub: sh(i.ub),
                 }
@@ -1009,7 +1007,7 @@ impl Checker<'_> {
                 self.plan.network.contingents.iter().any(|l| {
                     l.contingent == t.end
                         && l.activation == o
-                        && l.bounds == conv(origin_shift(pt.window.end))
+                        && l.bounds == origin_shift(pt.window.end)
                 }) && self.dist.entails(o, t.start, origin_shift(pt.window.start))
             } else {
                 self.dist.entails(o, t.start, origin_shift(pt.window.start))
@@ -1022,9 +1020,9 @@ impl Checker<'_> {
                     k,
                     format!(
                         "#{c} has start {} end {} duration {}{}",
-                        t.start_window,
-                        t.end_window,
-                        t.duration,
+                        PlanInterval(t.start_window),
+                        PlanInterval(t.end_window),
+                        PlanInterval(t.duration),
                         if observation {
                             " (an observation's end must be a contingent point over its end window)"
                         } else {
@@ -1114,7 +1112,7 @@ impl Checker<'_> {
                             k,
                             format!(
                                 "#{c}: problem relation not entailed (implied {})",
-                                self.dist.implied(x, y)
+                                PlanInterval(self.dist.implied(x, y))
                             ),
                         );
                         good = false;

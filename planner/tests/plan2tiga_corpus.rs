@@ -31,8 +31,8 @@ fn plan_paper_loads() {
         pm.tokens[7].controllability,
         Controllability::Uncontrollable
     );
-    assert_eq!(pm.tokens[8].end_window, Interval::point(350));
-    assert_eq!(pm.tokens[1].start_window, Interval::new(10, 20));
+    assert_eq!(pm.tokens[8].end_window, Interval::finite(350, 350));
+    assert_eq!(pm.tokens[1].start_window, Interval::finite(10, 20));
     let gv = &p.timelines[1];
     assert!(gv.external && gv.tokens.len() == 6);
     assert!(gv.tokens.iter().all(|t| t.role == TokenRole::Observation

@@ -6,7 +6,7 @@ mod common;
 
 use planner::plan::{Plan, TokenId};
 use planner::search::{plan, Options, Outcome};
-use planner::time::{ExtTime, Interval};
+use planner::time::{Bound, Interval};
 use planner::validate::{validate, ViolationKind};
 
 fn rover(
@@ -112,7 +112,7 @@ fn shifting_a_window_is_caught() {
     let (d, p, mut plan) = rover("p1-w1-f10");
     let (ti, k) = find(&plan, "Communicating");
     let w = &mut plan.timelines[ti].tokens[k].start_window;
-    w.lo = w.lo.checked_add(ExtTime::Fin(1)).unwrap();
+    w.lb = w.lb.checked_add(Bound::Finite(1)).unwrap();
     assert!(kinds(&d, &p, &plan).contains(&ViolationKind::Window));
 }
 
@@ -146,7 +146,7 @@ fn breaking_durations_and_contingency_is_caught() {
         .iter_mut()
         .find(|l| l.contingent == end)
         .unwrap();
-    link.bounds = Interval::new(10, 15);
+    link.bounds = Interval::finite(10, 15);
     assert!(kinds(&d, &p, &plan).contains(&ViolationKind::Duration));
     // Nature's duration turned into the executive's: the contingent link becomes a requirement.
     let (d, p, mut plan) = rover("p1-w1-f10");
@@ -198,7 +198,7 @@ fn an_inconsistent_network_is_caught() {
         .push(planner::plan::RequirementLink {
             from: t.end,
             to: t.start,
-            bounds: Interval::at_least(1),
+            bounds: Interval::new(Bound::Finite(1), Bound::PosInf),
         });
     assert_eq!(kinds(&d, &p, &plan), vec![ViolationKind::Inconsistent]);
 }
@@ -214,9 +214,9 @@ fn observations_must_keep_natures_windows() {
         .iter_mut()
         .find(|l| l.contingent == end)
         .unwrap();
-    link.bounds = Interval::new(
-        link.bounds.lo.finite().unwrap() - 5,
-        link.bounds.hi.finite().unwrap(),
+    link.bounds = Interval::finite(
+        link.bounds.lb.as_finite().unwrap() - 5,
+        link.bounds.ub.as_finite().unwrap(),
     );
     let ks = kinds(&d, &p, &plan);
     assert!(

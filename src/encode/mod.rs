@@ -374,7 +374,7 @@ impl GameNet {
         // removes an interleaving of simultaneous executions at time 0 per timeline.
         let mut alias: Vec<usize> = (0..n).collect();
         for r in &plan.network.requirements {
-            let pinned = r.bounds.lo.finite() == Some(0) && r.bounds.hi.finite() == Some(0);
+            let pinned = r.bounds.lb.as_finite() == Some(0) && r.bounds.ub.as_finite() == Some(0);
             let first_start = plan
                 .timelines
                 .iter()
@@ -390,7 +390,7 @@ impl GameNet {
         let mut reqs = Vec::new();
         for r in &plan.network.requirements {
             let (from, to) = (alias[r.from.index()], alias[r.to.index()]);
-            let (lo, hi) = (r.bounds.lo.finite(), r.bounds.hi.finite());
+            let (lo, hi) = (r.bounds.lb.as_finite(), r.bounds.ub.as_finite());
             if from == to {
                 if lo.is_some_and(|l| l > 0) || hi.is_some_and(|h| h < 0) {
                     return Err(EncodeError::Plan(format!(
@@ -405,7 +405,7 @@ impl GameNet {
         }
         let mut ctgs = Vec::new();
         for c in &plan.network.contingents {
-            let (Some(lo), Some(hi)) = (c.bounds.lo.finite(), c.bounds.hi.finite()) else {
+            let (Some(lo), Some(hi)) = (c.bounds.lb.as_finite(), c.bounds.ub.as_finite()) else {
                 return Err(EncodeError::UnboundedContingent(
                     plan.network.time_points[c.contingent.index()].name.clone(),
                 ));

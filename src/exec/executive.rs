@@ -4,6 +4,7 @@ use std::fmt;
 
 use planner::plan::{Endpoint, TokenId, TokenRole};
 use planner::temporal::{Decision, DispatchError, Dispatcher, TimePointId};
+use planner::time::PlanInterval;
 use serde::{Deserialize, Serialize};
 
 use super::strategy::{GameFault, GameRun};
@@ -156,16 +157,15 @@ impl<'a> Executive<'a> {
                 return None;
             }
             let deadline = tf
-                .checked_add(r.bounds.hi.finite()?.checked_mul(k)?)?
+                .checked_add(r.bounds.ub.as_finite()?.checked_mul(k)?)?
                 .checked_add(self.c.observation_delay(to))?;
             (now > deadline).then(|| {
                 let rule = format!(
-                    "deadline of {} missed: requirement {} -> {} in [{}, {}]",
+                    "deadline of {} missed: requirement {} -> {} in {}",
                     self.c.point_name(to),
                     self.c.point_name(from),
                     self.c.point_name(to),
-                    r.bounds.lo,
-                    r.bounds.hi
+                    PlanInterval(r.bounds)
                 );
                 self.reject(None, rule, units(self.real(deadline), k), now)
             })
@@ -211,7 +211,7 @@ impl<'a> Executive<'a> {
             } else {
                 token.end_window
             };
-            if !w.contains(planner::time::ExtTime::Fin(obs.time)) {
+            if !w.contains(planner::time::Bound::Finite(obs.time)) {
                 return Err(Rejection {
                     token: Some(obs.token),
                     rule: format!(
@@ -223,7 +223,7 @@ impl<'a> Executive<'a> {
                             "closed"
                         }
                     ),
-                    bound: format!("[{}, {}]", w.lo, w.hi),
+                    bound: PlanInterval(w).to_string(),
                     time: obs.time.to_string(),
                 });
             }

@@ -77,6 +77,7 @@ pub use simulate::{run_once, simulate, Nature, RunOutcome, SimulationReport};
 
 use planner::plan::{Endpoint, Plan, TokenId};
 use planner::temporal::{self, Conflict, Dispatchable, Stnu, TimePointId};
+use planner::time::PlanInterval;
 use serde::{Deserialize, Serialize};
 
 /// The format tag of controller.json.
@@ -467,15 +468,14 @@ impl Controller {
                 continue;
             };
             let d = i128::from(*c) - i128::from(*a);
-            let lo_bad = b.lo.finite().is_some_and(|l| d < k * i128::from(l));
-            let hi_bad = b.hi.finite().is_some_and(|u| d > k * i128::from(u));
+            let lo_bad = b.lb.as_finite().is_some_and(|l| d < k * i128::from(l));
+            let hi_bad = b.ub.as_finite().is_some_and(|u| d > k * i128::from(u));
             if lo_bad || hi_bad {
                 out.push(format!(
-                    "{what} {} -> {} in [{}, {}] violated: {} - {} = {}",
+                    "{what} {} -> {} in {} violated: {} - {} = {}",
                     self.point_name(TimePointId(from.0)),
                     self.point_name(TimePointId(to.0)),
-                    b.lo,
-                    b.hi,
+                    PlanInterval(b),
                     units(*c, k as i64),
                     units(*a, k as i64),
                     units_i128(d, k)

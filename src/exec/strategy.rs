@@ -205,7 +205,7 @@ impl Game {
         }
         let mut contingent = vec![None; n];
         for c in &plan.network.contingents {
-            let (Some(lo), Some(hi)) = (c.bounds.lo.finite(), c.bounds.hi.finite()) else {
+            let (Some(lo), Some(hi)) = (c.bounds.lb.as_finite(), c.bounds.ub.as_finite()) else {
                 return Err(ControllerError::Unbounded);
             };
             let shift = delay[c.contingent.index()] - delay[c.activation.index()];

@@ -1403,7 +1403,7 @@ fn worst_bound(plan: &Plan) -> Option<i64> {
         .iter()
         .filter(|t| !t.external)
         .filter_map(|t| t.tokens.last())
-        .map(|t| t.start_window.hi.finite().map(|h| h - plan.origin))
+        .map(|t| t.start_window.ub.as_finite().map(|h| h - plan.origin))
         .try_fold(0i64, |acc, h| Some(acc.max(h?)))
 }
 

@@ -8,7 +8,7 @@ use plotters::element::DashedPathElement;
 use plotters::prelude::*;
 
 use planner::plan::Plan;
-use planner::time::ExtTime;
+use planner::time::Bound;
 
 use super::row::SweepRow;
 use super::run::Trace;
@@ -300,8 +300,8 @@ pub(crate) fn figures(rows: &[SweepRow]) -> Result<Vec<(String, String)>, SweepE
         .collect()
 }
 
-fn finite_or(t: ExtTime, default: i64) -> f64 {
-    t.finite().unwrap_or(default) as f64
+fn finite_or(t: Bound, default: i64) -> f64 {
+    t.as_finite().unwrap_or(default) as f64
 }
 
 const EARLIEST: RGBColor = RGBColor(74, 144, 217);
@@ -326,15 +326,15 @@ pub(crate) fn gantt(name: &str, plan: &Plan) -> Result<String, SweepError> {
                     t.controllability == planner::plan::Controllability::Uncontrollable;
                 let bars = [
                     (
-                        finite_or(t.start_window.lo, plan.origin),
-                        finite_or(t.end_window.lo, plan.horizon),
+                        finite_or(t.start_window.lb, plan.origin),
+                        finite_or(t.end_window.lb, plan.horizon),
                         base + 0.52,
                         base + 0.9,
                         EARLIEST,
                     ),
                     (
-                        finite_or(t.start_window.hi, plan.horizon),
-                        finite_or(t.end_window.hi, plan.horizon),
+                        finite_or(t.start_window.ub, plan.horizon),
+                        finite_or(t.end_window.ub, plan.horizon),
                         base + 0.1,
                         base + 0.48,
                         LATEST,

@@ -57,7 +57,6 @@ use domain_lang::model::{
     SyncRuleId, TargetMode, TimelineId, TokenKind, TransitionParam, ValueId,
 };
 use domain_lang::relation::Point;
-use domain_lang::time::{Bound, Interval as MInterval};
 use rand::seq::SliceRandom;
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
@@ -69,7 +68,7 @@ use crate::plan::{
     TimePoint, TimePointId, Timeline, Token, TokenId, TokenRef, TokenRole,
 };
 use crate::temporal::{self, Stn};
-use crate::time::{ExtTime, Interval};
+use crate::time::{Bound, Interval};
 use params::{Params, VarId};
 
 /// Search settings.
@@ -188,7 +187,7 @@ struct RelRec {
     pa: Point,
     b: u32,
     pb: Point,
-    bounds: MInterval,
+    bounds: Interval,
     /// Shared: states are cloned at every branch.
     reason: Rc<str>,
 }
@@ -225,8 +224,8 @@ struct Search<'a> {
     non_dc_candidate: bool,
     /// The plan network's requirement links, contingent links, and token relations along the
     /// current branch: append-only logs, cut back when a branch returns (an undo trail).
-    links: Vec<(u32, u32, MInterval)>,
-    contingents: Vec<(u32, u32, MInterval)>,
+    links: Vec<(u32, u32, Interval)>,
+    contingents: Vec<(u32, u32, Interval)>,
     rels: Vec<RelRec>,
     /// Whether the gap between two values is forced (see `forced_gap`).
     forced_pairs: std::collections::HashMap<(ValueId, ValueId), bool>,
@@ -343,9 +342,9 @@ fn gap_table(d: &Domain) -> Vec<Vec<Option<i64>>> {
 
 /// The duration a value takes in the pruning scenario: nature's latest choice for
 /// uncontrollable values, the declared bounds otherwise.
-fn scenario(v: &domain_lang::model::Value) -> MInterval {
+fn scenario(v: &domain_lang::model::Value) -> Interval {
     match (v.controllability, v.duration.ub) {
-        (MCtl::Uncontrollable, Bound::Finite(u)) => MInterval {
+        (MCtl::Uncontrollable, Bound::Finite(u)) => Interval {
             lb: Bound::Finite(u),
             ub: Bound::Finite(u),
         },
@@ -376,18 +375,6 @@ fn sync_ranks(d: &Domain) -> Vec<usize> {
         }
     }
     rank
-}
-
-fn conv(i: MInterval) -> Interval {
-    let c = |b: Bound| match b {
-        Bound::NegInf => ExtTime::NegInf,
-        Bound::Finite(v) => ExtTime::Fin(v),
-        Bound::PosInf => ExtTime::PosInf,
-    };
-    Interval {
-        lo: c(i.lb),
-        hi: c(i.ub),
-    }
 }
 
 fn find(uf: &[u32], mut x: u32) -> u32 {
@@ -423,7 +410,7 @@ impl Search<'_> {
     }
 
     /// `y − x ∈ stn_bounds` in the search STN; false on inconsistency.
-    fn stn_post(&mut self, x: u32, y: u32, b: MInterval) -> Result<bool, Stop> {
+    fn stn_post(&mut self, x: u32, y: u32, b: Interval) -> Result<bool, Stop> {
         let (tx, ty) = (temporal::TimePointId(x), temporal::TimePointId(y));
         if let Bound::Finite(u) = b.ub {
             match self.stn.add_constraint(tx, ty, u) {
@@ -443,7 +430,7 @@ impl Search<'_> {
     }
 
     /// A requirement link of the plan (also posted to the STN).
-    fn require(&mut self, x: u32, y: u32, b: MInterval) -> Result<bool, Stop> {
+    fn require(&mut self, x: u32, y: u32, b: Interval) -> Result<bool, Stop> {
         self.links.push((x, y, b));
         self.stn_post(x, y, b)
     }
@@ -483,14 +470,14 @@ impl Search<'_> {
             label: None,
             placed: false,
         });
-        let horizon = MInterval {
+        let horizon = Interval {
             lb: Bound::Finite(0),
             ub: Bound::Finite(self.p.horizon - self.p.origin),
         };
         // Starts inside the horizon (search STN only: the plan gets this through its
         // timelines); the last token of a timeline may end after the horizon.
         if !self.stn_post(ORIGIN, start, horizon)?
-            || !self.stn_post(ORIGIN, end, MInterval::NON_NEGATIVE)?
+            || !self.stn_post(ORIGIN, end, Interval::NON_NEGATIVE)?
         {
             return Ok(None);
         }
@@ -537,12 +524,12 @@ impl Search<'_> {
             let c = map_constraint(c, |v| VarId(v.0));
             st.params.post(c).ok()?;
         }
-        let shift = |i: MInterval| -> MInterval {
+        let shift = |i: Interval| -> Interval {
             let sh = |b: Bound| match b {
                 Bound::Finite(v) => Bound::Finite(v - p.origin),
                 other => other,
             };
-            MInterval {
+            Interval {
                 lb: sh(i.lb),
                 ub: sh(i.ub),
             }
@@ -572,7 +559,7 @@ impl Search<'_> {
                 self.contingents.push((ORIGIN, e, shift(pt.window.end)));
                 let w = shift(pt.window.end);
                 let sc = match w.ub {
-                    Bound::Finite(u) => MInterval {
+                    Bound::Finite(u) => Interval {
                         lb: Bound::Finite(u),
                         ub: Bound::Finite(u),
                     },
@@ -634,7 +621,7 @@ impl Search<'_> {
                     .require(
                         ORIGIN,
                         s,
-                        MInterval {
+                        Interval {
                             lb: Bound::ZERO,
                             ub: Bound::ZERO,
                         },
@@ -647,7 +634,7 @@ impl Search<'_> {
             for w in list.windows(2) {
                 let (a, b) = (st.toks[w[0]].end, st.toks[w[1]].start);
                 st.uf[b as usize] = a;
-                if !self.stn_post(a, b, MInterval::ZERO).ok()? {
+                if !self.stn_post(a, b, Interval::ZERO).ok()? {
                     return None;
                 }
             }
@@ -775,7 +762,7 @@ impl Search<'_> {
                     if !s.stn_post(
                         a.end,
                         tok.start,
-                        MInterval {
+                        Interval {
                             lb: Bound::Finite(g),
                             ub: Bound::PosInf,
                         },
@@ -791,7 +778,7 @@ impl Search<'_> {
                     if !s.stn_post(
                         tok.end,
                         b.start,
-                        MInterval {
+                        Interval {
                             lb: Bound::Finite(g),
                             ub: Bound::PosInf,
                         },
@@ -1251,7 +1238,7 @@ impl Search<'_> {
             };
             st.toks[f as usize].placed = true;
             if start.is_none()
-                && !self.require(ORIGIN, st.toks[f as usize].start, MInterval::ZERO)?
+                && !self.require(ORIGIN, st.toks[f as usize].start, Interval::ZERO)?
             {
                 return Ok(false);
             }
@@ -1279,12 +1266,12 @@ impl Search<'_> {
                 match prev_end {
                     Some(e) => {
                         st.uf[bs as usize] = find(&st.uf, e);
-                        if !self.stn_post(e, bs, MInterval::ZERO)? {
+                        if !self.stn_post(e, bs, Interval::ZERO)? {
                             return Ok(false);
                         }
                     }
                     None => {
-                        if !self.require(ORIGIN, bs, MInterval::ZERO)? {
+                        if !self.require(ORIGIN, bs, Interval::ZERO)? {
                             return Ok(false);
                         }
                     }
@@ -1295,7 +1282,7 @@ impl Search<'_> {
                 if !self.require(
                     ORIGIN,
                     e,
-                    MInterval {
+                    Interval {
                         lb: Bound::Finite(h),
                         ub: Bound::PosInf,
                     },
@@ -1444,7 +1431,7 @@ impl Search<'_> {
             let link = RequirementLink {
                 from: x,
                 to: y,
-                bounds: conv(b),
+                bounds: b,
             };
             if !plan.network.requirements.contains(&link) {
                 plan.network.requirements.push(link);
@@ -1454,7 +1441,7 @@ impl Search<'_> {
             plan.network.contingents.push(ContingentLink {
                 activation: tp(a),
                 contingent: tp(c),
-                bounds: conv(b),
+                bounds: b,
             });
         }
         // Windows from the plan's own network.
@@ -1464,7 +1451,7 @@ impl Search<'_> {
         }
         let terr = |e: temporal::TemporalError| Stop::Error(PlanningError::Temporal(e.to_string()));
         let mut add = |x: TimePointId, y: TimePointId, b: Interval| -> Result<(), Stop> {
-            if let ExtTime::Fin(u) = b.hi {
+            if let Bound::Finite(u) = b.ub {
                 stn.add_constraint(temporal::TimePointId(x.0), temporal::TimePointId(y.0), u)
                     .map_err(terr)?
                     .map_err(|_| {
@@ -1473,7 +1460,7 @@ impl Search<'_> {
                         ))
                     })?;
             }
-            if let ExtTime::Fin(l) = b.lo {
+            if let Bound::Finite(l) = b.lb {
                 stn.add_constraint(temporal::TimePointId(y.0), temporal::TimePointId(x.0), -l)
                     .map_err(terr)?
                     .map_err(|_| {
@@ -1492,8 +1479,8 @@ impl Search<'_> {
         }
         let m = stn.minimal_network().map_err(terr)?;
         let implied = |x: TimePointId, y: TimePointId| Interval {
-            lo: m[y.index()][x.index()].map_or(ExtTime::NegInf, |v| ExtTime::Fin(-v)),
-            hi: m[x.index()][y.index()].map_or(ExtTime::PosInf, ExtTime::Fin),
+            lb: m[y.index()][x.index()].map_or(Bound::NegInf, |v| Bound::Finite(-v)),
+            ub: m[x.index()][y.index()].map_or(Bound::PosInf, Bound::Finite),
         };
         let o = TimePointId::ORIGIN;
         for &tl in &order {
@@ -1551,7 +1538,7 @@ impl Search<'_> {
                 from_point: ep(r.pa),
                 to: TokenRef::Token(TokenId(b)),
                 to_point: ep(r.pb),
-                bounds: conv(r.bounds),
+                bounds: r.bounds,
                 reason: r.reason.to_string(),
             });
         }
@@ -1561,13 +1548,13 @@ impl Search<'_> {
 
 /// Windows are stored as absolute times; the network is relative to the origin.
 fn shift_abs(i: Interval, origin: i64) -> Interval {
-    let sh = |t: ExtTime| match t {
-        ExtTime::Fin(v) => ExtTime::Fin(v + origin),
+    let sh = |t: Bound| match t {
+        Bound::Finite(v) => Bound::Finite(v + origin),
         other => other,
     };
     Interval {
-        lo: sh(i.lo),
-        hi: sh(i.hi),
+        lb: sh(i.lb),
+        ub: sh(i.ub),
     }
 }
 
