@@ -5,6 +5,12 @@ use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
 
+// Every stage allocates many small nodes (syntax trees, plans, zones); mimalloc serves them
+// faster than the system allocator (domain-lang's parse + lower bench: see its README
+// figures), and the sweep's memory stays within its limits.
+#[global_allocator]
+static GLOBAL: mimalloc::MiMalloc = mimalloc::MiMalloc;
+
 /// keen: timeline-based planning with verification and validation built in.
 #[derive(Parser)]
 #[command(name = "keen", version, about, long_about = None)]

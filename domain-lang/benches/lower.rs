@@ -3,6 +3,10 @@
 //!
 //! Run: `cargo bench -p domain-lang --bench lower` (criterion prints MB/s as "thrpt").
 
+// The allocator of the `keen` binary, so that the figures are those of the tool.
+#[global_allocator]
+static GLOBAL: mimalloc::MiMalloc = mimalloc::MiMalloc;
+
 use std::path::Path;
 
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};

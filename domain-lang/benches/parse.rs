@@ -3,6 +3,10 @@
 //!
 //! Run: `cargo bench -p domain-lang --bench parse`
 
+// The allocator of the `keen` binary, so that the figures are those of the tool.
+#[global_allocator]
+static GLOBAL: mimalloc::MiMalloc = mimalloc::MiMalloc;
+
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
 use domain_lang::diagnostic::Diagnostic;
 use domain_lang::{lexer, parser};
