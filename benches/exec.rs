@@ -4,31 +4,18 @@
 //!
 //! `cargo bench --bench exec`
 
+#[path = "../tests/support/mod.rs"]
+mod support;
+
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
 use keen::exec::{drill_radio_plan, rover_instance, run_once, Controller, Nature};
-use keen::rover::RoverParams;
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
+use support::GAME_CLASSES;
 
 fn one_run(c: &mut Criterion) {
     let mut g = c.benchmark_group("exec/one_run");
-    for p in [
-        RoverParams {
-            pictures: 1,
-            windows: 1,
-            flex: 10,
-        },
-        RoverParams {
-            pictures: 2,
-            windows: 2,
-            flex: 10,
-        },
-        RoverParams {
-            pictures: 5,
-            windows: 4,
-            flex: 10,
-        },
-    ] {
+    for p in GAME_CLASSES {
         let Ok((domain, plan)) = rover_instance(p) else {
             eprintln!("no DC plan for {p:?}: skipped");
             continue;

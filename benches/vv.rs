@@ -4,40 +4,29 @@
 //!
 //! `cargo bench --bench vv`
 
+#[path = "../tests/support/mod.rs"]
+mod support;
+
 use std::time::Duration;
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
 use keen::encode::{GameNet, Semantics};
 use keen::vv::solve_model;
-use planner::plan::Plan;
+use support::rover_plan;
 use tga::game::SolveOptions;
-
-/// The planner's plan for a bundled rover instance, with its domain.
-fn rover(name: &str) -> Option<(Plan, domain_lang::model::Domain)> {
-    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("problems/rover")
-        .join(name);
-    let d = std::fs::read_to_string(dir.join("rover.ddl")).ok()?;
-    let p = std::fs::read_to_string(dir.join("rover.pdl")).ok()?;
-    let (domain, problem) = domain_lang::lower::load(&d, Some(&p)).ok()?;
-    let opts = planner::search::Options {
-        time_limit: Some(Duration::from_secs(60)),
-        ..Default::default()
-    };
-    match planner::search::plan(&domain, &problem?, &opts).ok()? {
-        planner::search::Outcome::Found { plan, .. } => Some((*plan, domain)),
-        _ => None,
-    }
-}
 
 fn encode_and_solve(c: &mut Criterion) {
     let mut enc = c.benchmark_group("vv/encode");
+    let plan_opts = planner::search::Options {
+        time_limit: Some(Duration::from_secs(60)),
+        ..Default::default()
+    };
     let plans: Vec<_> = ["p1-w1-f0", "p1-w1-f10", "p2-w2-f10", "p5-w4-f10"]
         .iter()
-        .filter_map(|n| match rover(n) {
-            Some(x) => Some((n.to_string(), x)),
-            None => {
-                eprintln!("{n}: no plan, skipped");
+        .filter_map(|n| match rover_plan(n, &plan_opts) {
+            Ok(r) => Some((n.to_string(), (r.plan, r.domain))),
+            Err(e) => {
+                eprintln!("{n}: {e}, skipped");
                 None
             }
         })

@@ -1,36 +1,15 @@
 //! `keen check` on the built binary: corpus and bundled problems accepted (exit 0), malformed
 //! inputs rejected with located diagnostics (exit 2), JSON output, I/O errors, `--help`.
 
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+mod support;
 
-fn keen(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_keen"))
-        .args(args)
-        .output()
-        .expect("run keen")
-}
+use std::path::{Path, PathBuf};
+use std::process::Output;
+
+use support::{corpus, keen, root};
 
 fn stdout(o: &Output) -> String {
     String::from_utf8_lossy(&o.stdout).into_owned()
-}
-
-fn root() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-}
-
-/// `../shared/corpus/ddl3`, or `None` when absent and `KEEN_ALLOW_NO_CORPUS=1`.
-fn corpus_dir() -> Option<PathBuf> {
-    let dir = root().join("../shared/corpus/ddl3");
-    if dir.is_dir() {
-        return Some(dir);
-    }
-    let msg = format!("corpus folder {} not found", dir.display());
-    if std::env::var("KEEN_ALLOW_NO_CORPUS").as_deref() == Ok("1") {
-        eprintln!("{msg}; skipped because KEEN_ALLOW_NO_CORPUS=1");
-        return None;
-    }
-    panic!("{msg} (set KEEN_ALLOW_NO_CORPUS=1 to skip the corpus tests)");
 }
 
 /// The DOMAIN name a `.ddl` declares or a `.pdl` names.
@@ -97,7 +76,7 @@ fn assert_valid(ddl: &Path, pdl: &Path) {
 
 #[test]
 fn corpus_files_are_accepted() {
-    let Some(dir) = corpus_dir() else { return };
+    let Some(dir) = corpus("ddl3") else { return };
     let ps = pairs(&dir);
     assert!(
         ps.len() >= 8,
@@ -289,7 +268,7 @@ fn rover_values_are_reachable() {
 /// value of every timeline (no search limit hit), the unreachable ones listed consistently.
 #[test]
 fn corpus_reachability_decides_every_value() {
-    let Some(dir) = corpus_dir() else { return };
+    let Some(dir) = corpus("ddl3") else { return };
     for (d, p) in pairs(&dir) {
         let o = keen(&[
             "check",

@@ -1,23 +1,15 @@
 //! `keen dc`: verdicts and exit codes on the CSTNU Tool corpus and on text files, JSON
 //! output, conflicts, the dispatchable form, bad input.
 
+mod support;
+
 use std::path::PathBuf;
 use std::process::Command;
 
+use support::corpus;
+
 fn keen() -> Command {
     Command::new(env!("CARGO_BIN_EXE_keen"))
-}
-
-fn corpus() -> Option<PathBuf> {
-    let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../shared/corpus/stnu/cstnu-tool");
-    if dir.is_dir() {
-        return Some(dir);
-    }
-    eprintln!("STNU corpus not found at {}", dir.display());
-    if std::env::var("KEEN_ALLOW_NO_CORPUS").as_deref() == Ok("1") {
-        return None;
-    }
-    panic!("the STNU corpus is missing (set KEEN_ALLOW_NO_CORPUS=1 to skip)");
 }
 
 fn temp(name: &str, text: &str) -> PathBuf {
@@ -30,7 +22,9 @@ fn temp(name: &str, text: &str) -> PathBuf {
 
 #[test]
 fn corpus_exit_codes_match_verdicts() {
-    let Some(dir) = corpus() else { return };
+    let Some(dir) = corpus("stnu/cstnu-tool") else {
+        return;
+    };
     let verdicts = std::fs::read_to_string(dir.join("VERDICTS.tsv")).unwrap();
     for line in verdicts
         .lines()

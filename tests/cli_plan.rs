@@ -1,18 +1,14 @@
 //! `keen plan` (the pipeline) and `keen verify` end to end: exit codes, outputs, files.
 
+mod support;
+
 use std::path::PathBuf;
-use std::process::Command;
 
-fn root() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-}
+use support::{corpus, non_dc_satellite_files, rover_files, TINY_DOMAIN, TINY_PROBLEM};
 
+/// `keen args`: exit code, stdout, stderr.
 fn keen(args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_keen"))
-        .args(args)
-        .current_dir(root())
-        .output()
-        .expect("run keen");
+    let out = support::keen(args);
     (
         out.status.code().unwrap_or(-1),
         String::from_utf8_lossy(&out.stdout).into_owned(),
@@ -20,12 +16,10 @@ fn keen(args: &[&str]) -> (i32, String, String) {
     )
 }
 
+/// The bundled rover instance's files, as arguments.
 fn rover(name: &str) -> (String, String) {
-    let dir = root().join("problems/rover").join(name);
-    (
-        dir.join("rover.ddl").display().to_string(),
-        dir.join("rover.pdl").display().to_string(),
-    )
+    let (d, p) = rover_files(name);
+    (d.display().to_string(), p.display().to_string())
 }
 
 fn tmp(name: &str) -> PathBuf {
@@ -202,30 +196,8 @@ fn a_won_game_gives_the_strategy_controller_and_the_optimal_bound() {
     let dir = tmp("tiny");
     std::fs::create_dir_all(&dir).unwrap();
     let (d, p) = (dir.join("tiny.ddl"), dir.join("tiny.pdl"));
-    std::fs::write(
-        &d,
-        "DOMAIN TINY {
-	TEMPORAL_MODULE temporal_module = [0, 100], 100;
-	COMP_TYPE SingletonStateVariable ArmType (Idle(), Moving(), Done())
-	{
-		VALUE Idle() [1, +INF] MEETS { Moving(); }
-		VALUE <u> Moving() [5, 10] MEETS { Done(); }
-		VALUE Done() [1, +INF] MEETS { Idle(); }
-	}
-	COMPONENT Arm {FLEXIBLE arm(primitive)} : ArmType;
-}
-",
-    )
-    .unwrap();
-    std::fs::write(
-        &p,
-        "PROBLEM TINY_P (DOMAIN TINY) {
-	a0 <fact> Arm.arm.Idle() AT [0, 0] [1, +INF] [1, +INF];
-	g <goal> Arm.arm.Done() AT [0, +INF] [1, +INF] [1, +INF];
-}
-",
-    )
-    .unwrap();
+    std::fs::write(&d, TINY_DOMAIN).unwrap();
+    std::fs::write(&p, TINY_PROBLEM).unwrap();
     let (d, p) = (d.to_str().unwrap(), p.to_str().unwrap());
     let (code, stdout, stderr) = plan(d, p, &["--optimal", "--format", "json"]);
     assert_eq!(code, 0, "{stderr}");
@@ -333,16 +305,9 @@ fn input_errors_and_limits_have_their_exit_codes() {
 
 #[test]
 fn resources_are_rejected_clearly() {
-    let corpus = root().join("../shared/corpus/ddl3");
-    if !corpus.is_dir() {
-        assert_eq!(
-            std::env::var("KEEN_ALLOW_NO_CORPUS").as_deref(),
-            Ok("1"),
-            "corpus {} is absent",
-            corpus.display()
-        );
+    let Some(corpus) = corpus("ddl3") else {
         return;
-    }
+    };
     let (code, _, stderr) = keen(&[
         "plan",
         "--domain",
@@ -359,18 +324,9 @@ fn resources_are_rejected_clearly() {
 
 #[test]
 fn non_dc_plans_only_on_request() {
-    let corpus = root().join("../shared/corpus/ddl3");
-    if !corpus.is_dir() {
-        assert_eq!(
-            std::env::var("KEEN_ALLOW_NO_CORPUS").as_deref(),
-            Ok("1"),
-            "corpus {} is absent",
-            corpus.display()
-        );
+    let Some((d, p)) = non_dc_satellite_files() else {
         return;
-    }
-    let d = corpus.join("satellite__dc__satellite_u10.ddl");
-    let p = corpus.join("satellite__dc__satellite_u10_g1.pdl");
+    };
     let (d, p) = (d.to_str().unwrap(), p.to_str().unwrap());
     let (code, stdout, _) = keen(&["plan", "--domain", d, "--problem", p]);
     assert_eq!(code, 1, "{stdout}");

@@ -1,29 +1,14 @@
 //! The plan encoding on a real planner plan: the exported `.xta`, `.xml` and `.q` load back
 //! into `tga`, and the model has the documented automata.
 
-use std::path::PathBuf;
+mod support;
 
 use keen::encode::{export, EncodeOptions, ExportFormat, GameNet, Semantics};
-use planner::search::{plan, Options, Outcome};
-
-fn rover_plan(name: &str) -> (planner::plan::Plan, domain_lang::model::Domain) {
-    let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .join("problems/rover")
-        .join(name);
-    let d = std::fs::read_to_string(dir.join("rover.ddl")).unwrap();
-    let p = std::fs::read_to_string(dir.join("rover.pdl")).unwrap();
-    let (domain, problem) = domain_lang::lower::load(&d, Some(&p)).unwrap();
-    let Outcome::Found { plan, .. } =
-        plan(&domain, &problem.unwrap(), &Options::default()).unwrap()
-    else {
-        panic!("{name}: no plan");
-    };
-    (*plan, domain)
-}
+use support::{rover_default_plan, RoverPlan};
 
 #[test]
 fn rover_plan_exports_and_loads_back() {
-    let (plan, domain) = rover_plan("p1-w1-f10");
+    let RoverPlan { plan, domain, .. } = rover_default_plan("p1-w1-f10");
     let dir = std::env::temp_dir().join(format!("keen-encode-export-{}", std::process::id()));
     let xta = export(&plan, &domain, ExportFormat::Xta, &dir).unwrap();
     let text = std::fs::read_to_string(dir.join("model.xta")).unwrap();
@@ -60,7 +45,7 @@ fn model_size_is_flexibility_independent() {
     let sizes: Vec<_> = ["p1-w2-f0", "p1-w2-f10"]
         .iter()
         .map(|n| {
-            let (plan, domain) = rover_plan(n);
+            let RoverPlan { plan, domain, .. } = rover_default_plan(n);
             let m = GameNet::from_plan(&plan, &domain, Semantics::InstantaneousReaction)
                 .unwrap()
                 .to_model()
@@ -73,7 +58,7 @@ fn model_size_is_flexibility_independent() {
 
 #[test]
 fn reductions_shrink_the_rover_model() {
-    let (plan, domain) = rover_plan("p1-w1-f10");
+    let RoverPlan { plan, domain, .. } = rover_default_plan("p1-w1-f10");
     let g = GameNet::from_plan(&plan, &domain, Semantics::Standard).unwrap();
     let plain = g.to_model_with(&EncodeOptions::plain()).unwrap();
     let reduced = g.to_model().unwrap();

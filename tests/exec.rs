@@ -1,72 +1,32 @@
 //! The executive and the simulator on rover instances and on a non-DC satellite plan.
 
+mod support;
+
 use std::io::Write;
 use std::path::PathBuf;
 use std::process::{Command as Process, Stdio};
 
 use keen::exec::{
     drill_radio_plan, rover_instance, rover_plan, simulate, Controller, ControllerError,
-    ControllerKind, Executive, Nature, Observation, ObservationKind, Step,
+    ControllerKind, Executive, Nature, Observation, ObservationKind, Rejection, Step,
 };
 use keen::rover::RoverParams;
-use planner::plan::{Controllability, Plan, TokenRole};
-
-const NATURES: [Nature; 4] = [
-    Nature::Random,
-    Nature::Earliest,
-    Nature::Latest,
-    Nature::Adversarial,
-];
+use planner::plan::{Controllability, Plan, TimePointId, TokenRole};
+use support::{non_dc_satellite_files, rover_params, GAME_CLASSES, NATURES};
 
 /// Instances of the family's classes that have a DC plan: 1 to 5 pictures, 1 to 4 windows,
 /// flexibility 0, 10, 20 (p5-w4-f10 is the hardest instance with a DC plan).
 fn classes() -> Vec<RoverParams> {
     vec![
-        RoverParams {
-            pictures: 1,
-            windows: 1,
-            flex: 0,
-        },
-        RoverParams {
-            pictures: 1,
-            windows: 2,
-            flex: 10,
-        },
-        RoverParams {
-            pictures: 1,
-            windows: 1,
-            flex: 20,
-        },
-        RoverParams {
-            pictures: 2,
-            windows: 2,
-            flex: 10,
-        },
-        RoverParams {
-            pictures: 2,
-            windows: 1,
-            flex: 20,
-        },
-        RoverParams {
-            pictures: 3,
-            windows: 3,
-            flex: 10,
-        },
-        RoverParams {
-            pictures: 4,
-            windows: 2,
-            flex: 0,
-        },
-        RoverParams {
-            pictures: 4,
-            windows: 3,
-            flex: 10,
-        },
-        RoverParams {
-            pictures: 5,
-            windows: 4,
-            flex: 10,
-        },
+        rover_params(1, 1, 0),
+        rover_params(1, 2, 10),
+        rover_params(1, 1, 20),
+        rover_params(2, 2, 10),
+        rover_params(2, 1, 20),
+        rover_params(3, 3, 10),
+        rover_params(4, 2, 0),
+        rover_params(4, 3, 10),
+        rover_params(5, 4, 10),
     ]
 }
 
@@ -105,11 +65,7 @@ fn dc_rover_plans_never_break_in_1000_runs_per_nature() {
 
 #[test]
 fn simulation_is_deterministic_for_a_seed() {
-    let c = controller(RoverParams {
-        pictures: 2,
-        windows: 2,
-        flex: 10,
-    });
+    let c = controller(rover_params(2, 2, 10));
     let a = serde_json::to_string(&simulate(&c, Nature::Random, 50, 9)).unwrap();
     let b = serde_json::to_string(&simulate(&c, Nature::Random, 50, 9)).unwrap();
     let other = serde_json::to_string(&simulate(&c, Nature::Random, 50, 10)).unwrap();
@@ -119,11 +75,7 @@ fn simulation_is_deterministic_for_a_seed() {
 
 #[test]
 fn controller_json_round_trips() {
-    let c = controller(RoverParams {
-        pictures: 1,
-        windows: 1,
-        flex: 10,
-    });
+    let c = controller(rover_params(1, 1, 10));
     let text = c.to_json();
     let d = Controller::from_json(&text).unwrap();
     assert_eq!(d.to_json(), text);
@@ -139,24 +91,10 @@ fn controller_json_round_trips() {
     ));
 }
 
-fn corpus() -> Option<PathBuf> {
-    let p = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../shared/corpus");
-    if p.is_dir() {
-        return Some(p);
-    }
-    eprintln!("corpus not found at {}", p.display());
-    assert_eq!(
-        std::env::var("KEEN_ALLOW_NO_CORPUS").as_deref(),
-        Ok("1"),
-        "corpus missing (set KEEN_ALLOW_NO_CORPUS=1 to skip)"
-    );
-    None
-}
-
 fn satellite_non_dc_plan() -> Option<Plan> {
-    let dir = corpus()?.join("ddl3");
-    let d = std::fs::read_to_string(dir.join("satellite__dc__satellite_u10.ddl")).unwrap();
-    let p = std::fs::read_to_string(dir.join("satellite__dc__satellite_u10_g1.pdl")).unwrap();
+    let (d, p) = non_dc_satellite_files()?;
+    let d = std::fs::read_to_string(d).unwrap();
+    let p = std::fs::read_to_string(p).unwrap();
     let a = domain_lang::lower::analyze(&d, Some(&p));
     let opts = planner::search::Options {
         allow_non_dc: true,
@@ -195,11 +133,7 @@ fn a_non_dc_plan_is_refused_and_the_naive_dispatcher_loses_to_the_adversary() {
 
 #[test]
 fn executive_rejects_observations_the_plan_does_not_allow() {
-    let c = controller(RoverParams {
-        pictures: 1,
-        windows: 1,
-        flex: 10,
-    });
+    let c = controller(rover_params(1, 1, 10));
     let k = c.ticks_per_unit();
     let origin = c.plan().origin;
     // An uncontrollable planned token, and its start's execution by the executive.
@@ -234,14 +168,7 @@ fn executive_rejects_observations_the_plan_does_not_allow() {
     let mut early = Executive::new(&c);
     let mut late = Executive::new(&c);
     for e in [&mut early, &mut late] {
-        let mut t = 0;
-        while e.schedule()[token.start.index()].is_none() {
-            match e.step(t).unwrap() {
-                Step::Wait { until: Some(u) } => t = u,
-                Step::Act { .. } => {}
-                s => panic!("{s:?}"),
-            }
-        }
+        step_until_executed(e, token.start, 0);
     }
     let r = early.observe(at(min - 1)).unwrap_err();
     assert_eq!(r.token, Some(token.id));
@@ -307,18 +234,35 @@ fn executive_rejects_observations_the_plan_does_not_allow() {
     assert!(r.rule.contains("outside the plan's window"), "{r}");
     assert_eq!(r.bound, format!("[{fixed}, {fixed}]"));
     // Silence past the latest end is overdue.
-    let mut quiet = Executive::new(&c);
-    let mut t = 0;
-    let err = loop {
-        match quiet.step(t) {
+    let err = silence_until_rejected(&mut Executive::new(&c), 0, k);
+    assert!(err.rule.contains("overdue"), "{err}");
+}
+
+/// Steps `e` from tick `t` on, nature silent, until time point `p` is executed; every command
+/// is for the tick it is given at. Returns the tick reached.
+fn step_until_executed(e: &mut Executive, p: TimePointId, mut t: i64) -> i64 {
+    while e.schedule()[p.index()].is_none() {
+        match e.step(t).unwrap() {
+            Step::Wait { until: Some(u) } => t = u,
+            Step::Act { commands } => assert!(commands.iter().all(|c| c.tick == t)),
+            s => panic!("{} not executed: {s:?}", p.0),
+        }
+    }
+    t
+}
+
+/// Steps `e` from tick `t` on, nature silent, until the executive rejects the silence (an
+/// observation nature owes is overdue).
+fn silence_until_rejected(e: &mut Executive, mut t: i64, k: i64) -> Rejection {
+    loop {
+        match e.step(t) {
             Ok(Step::Wait { until: Some(u) }) => t = u,
             Ok(Step::Wait { until: None }) => t += k,
             Ok(Step::Act { .. }) => {}
-            Ok(Step::Done) => panic!("done without observations"),
-            Err(r) => break r,
+            Ok(Step::Done) => panic!("done although nature never answered"),
+            Err(r) => return r,
         }
-    };
-    assert!(err.rule.contains("overdue"), "{err}");
+    }
 }
 
 fn write_controller(name: &str, c: &Controller) -> PathBuf {
@@ -331,11 +275,7 @@ fn write_controller(name: &str, c: &Controller) -> PathBuf {
 
 #[test]
 fn json_lines_protocol_through_the_binary() {
-    let c = controller(RoverParams {
-        pictures: 1,
-        windows: 1,
-        flex: 10,
-    });
+    let c = controller(rover_params(1, 1, 10));
     let path = write_controller("protocol.json", &c);
     let mut child = Process::new(env!("CARGO_BIN_EXE_keen"))
         .args(["execute", "--controller"])
@@ -370,11 +310,7 @@ fn json_lines_protocol_through_the_binary() {
 
 #[test]
 fn protocol_reports_a_rejected_observation_and_exits_1() {
-    let c = controller(RoverParams {
-        pictures: 1,
-        windows: 1,
-        flex: 10,
-    });
+    let c = controller(rover_params(1, 1, 10));
     let path = write_controller("reject.json", &c);
     let ctl = c
         .plan()
@@ -413,11 +349,7 @@ fn protocol_reports_a_rejected_observation_and_exits_1() {
 
 #[test]
 fn simulate_cli_json_reports_violations() {
-    let c = controller(RoverParams {
-        pictures: 1,
-        windows: 2,
-        flex: 10,
-    });
+    let c = controller(rover_params(1, 2, 10));
     let path = write_controller("sim.json", &c);
     let out = Process::new(env!("CARGO_BIN_EXE_keen"))
         .args([
@@ -443,12 +375,9 @@ fn simulate_cli_json_reports_violations() {
 
 #[test]
 fn synthesize_cli_refuses_a_non_dc_plan_with_the_conflict() {
-    let Some(dir) = corpus() else { return };
-    let dir = dir.join("ddl3");
-    let (d, p) = (
-        dir.join("satellite__dc__satellite_u10.ddl"),
-        dir.join("satellite__dc__satellite_u10_g1.pdl"),
-    );
+    let Some((d, p)) = non_dc_satellite_files() else {
+        return;
+    };
     let tmp = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("exec");
     std::fs::create_dir_all(&tmp).unwrap();
     let plan = tmp.join("sat_non_dc.json");
@@ -586,14 +515,7 @@ fn strategy_executive_rejects_what_the_plan_does_not_allow() {
         .unwrap()
         .clone();
     let started = |e: &mut Executive| {
-        let mut t = 0;
-        while e.schedule()[drilling.start.index()].is_none() {
-            match e.step(t).unwrap() {
-                Step::Wait { until: Some(u) } => t = u,
-                Step::Act { commands } => assert!(commands.iter().all(|c| c.tick == t)),
-                s => panic!("{s:?}"),
-            }
-        }
+        step_until_executed(e, drilling.start, 0);
         e.schedule()[drilling.start.index()].unwrap() / k
     };
     let at = |s: i64, d: i64| Observation {
@@ -624,26 +546,12 @@ fn strategy_executive_rejects_what_the_plan_does_not_allow() {
     assert_eq!(r.bound, format!("{}", s2 + 10));
     // The strategy reacts: sending starts 1 to 3 units after the drilling ended.
     let sending = c.plan().tokens().find(|t| t.value == "Sending").unwrap();
-    let mut t = e.now();
-    while e.schedule()[sending.start.index()].is_none() {
-        match e.step(t).unwrap() {
-            Step::Wait { until: Some(u) } => t = u,
-            Step::Act { .. } => {}
-            s => panic!("{s:?}"),
-        }
-    }
+    let now = e.now();
+    let t = step_until_executed(&mut e, sending.start, now);
     let go = e.schedule()[sending.start.index()].unwrap();
     assert!(((s + 8) * k..=(s + 10) * k).contains(&go), "{go}");
     // Silence past the latest end of sending is overdue.
-    let err = loop {
-        match e.step(t) {
-            Ok(Step::Wait { until: Some(u) }) => t = u,
-            Ok(Step::Wait { until: None }) => t += k,
-            Ok(Step::Act { .. }) => {}
-            Ok(Step::Done) => panic!("done without observing the end of sending"),
-            Err(r) => break r,
-        }
-    };
+    let err = silence_until_rejected(&mut e, t, k);
     assert!(err.rule.contains("overdue"), "{err}");
 }
 
@@ -654,16 +562,7 @@ mod executive_properties {
 
     fn controllers() -> &'static [Controller] {
         static C: OnceLock<Vec<Controller>> = OnceLock::new();
-        C.get_or_init(|| {
-            vec![
-                controller(RoverParams {
-                    pictures: 1,
-                    windows: 1,
-                    flex: 10,
-                }),
-                strategy((1, 3), 2),
-            ]
-        })
+        C.get_or_init(|| vec![controller(rover_params(1, 1, 10)), strategy((1, 3), 2)])
     }
 
     /// The real time (plan units, times k) of a point that happened.
@@ -802,29 +701,9 @@ mod executive_properties {
 /// strategy and the dispatcher against the same nature seeds, zero violations for both.
 #[test]
 fn rover_strategy_controllers_never_break_the_plan() {
-    let mut classes = vec![RoverParams {
-        pictures: 1,
-        windows: 1,
-        flex: 0,
-    }];
+    let mut classes = vec![rover_params(1, 1, 0)];
     if !cfg!(debug_assertions) {
-        classes.extend([
-            RoverParams {
-                pictures: 1,
-                windows: 1,
-                flex: 10,
-            },
-            RoverParams {
-                pictures: 2,
-                windows: 2,
-                flex: 10,
-            },
-            RoverParams {
-                pictures: 5,
-                windows: 4,
-                flex: 10,
-            },
-        ]);
+        classes.extend(GAME_CLASSES);
     }
     let opts = tga::game::SolveOptions {
         max_states: 2_000_000,

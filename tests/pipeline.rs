@@ -1,5 +1,7 @@
 //! `keen::pipeline` as a library: every stage, early stops, files, exit codes, determinism.
 
+mod support;
+
 use std::path::PathBuf;
 use std::time::Duration;
 
@@ -12,14 +14,7 @@ use keen::pipeline::{
 use keen::rover::{generate, RoverParams};
 use tga::game::Verdict;
 
-fn root() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-}
-
-fn rover(name: &str) -> (PathBuf, PathBuf) {
-    let dir = root().join("problems/rover").join(name);
-    (dir.join("rover.ddl"), dir.join("rover.pdl"))
-}
+use support::{non_dc_satellite_files, rover_files, TINY_DOMAIN, TINY_PROBLEM};
 
 /// Options whose every limit is deterministic (states, not seconds), and fast in debug.
 fn quick() -> PipelineOptions {
@@ -31,7 +26,7 @@ fn quick() -> PipelineOptions {
 }
 
 fn run(name: &str, opts: PipelineOptions) -> PipelineReport {
-    let (d, p) = rover(name);
+    let (d, p) = rover_files(name);
     Pipeline::new(opts).run(&d, &p).expect("files readable")
 }
 
@@ -218,7 +213,7 @@ fn a_planning_limit_exits_3() {
 
 #[test]
 fn bad_input_exits_2_with_locations() {
-    let (d, p) = rover("p1-w1-f10");
+    let (d, p) = rover_files("p1-w1-f10");
     let domain = std::fs::read_to_string(d).unwrap();
     let problem = std::fs::read_to_string(p).unwrap();
     // A syntax error in the problem.
@@ -260,28 +255,6 @@ fn bad_input_exits_2_with_locations() {
     assert_eq!(e.exit_code(), 2);
     assert!(e.to_string().contains("cannot read /nonexistent.ddl"));
 }
-
-/// One timeline, one uncontrollable move: small enough for the game to decide.
-const TINY_DOMAIN: &str = "DOMAIN TINY {
-	TEMPORAL_MODULE temporal_module = [0, 100], 100;
-	COMP_TYPE SingletonStateVariable ArmType (Idle(), Moving(), Done())
-	{
-		VALUE Idle() [1, +INF]
-		MEETS { Moving(); }
-		VALUE <u> Moving() [5, 10]
-		MEETS { Done(); }
-		VALUE Done() [1, +INF]
-		MEETS { Idle(); }
-	}
-	COMPONENT Arm {FLEXIBLE arm(primitive)} : ArmType;
-}
-";
-const TINY_PROBLEM: &str = "PROBLEM TINY_P (DOMAIN TINY)
-{
-	a0 <fact> Arm.arm.Idle() AT [0, 0] [1, +INF] [1, +INF];
-	g <goal> Arm.arm.Done() AT [0, +INF] [1, +INF] [1, +INF];
-}
-";
 
 #[test]
 fn a_decided_game_agrees_and_gives_the_time_optimal_bound() {
@@ -368,25 +341,15 @@ fn without_a_winning_game_there_is_no_time_optimal_search() {
 
 #[test]
 fn a_non_dc_plan_is_refused_by_both_routes() {
-    let corpus = root().join("../shared/corpus/ddl3");
-    if !corpus.is_dir() {
-        assert_eq!(
-            std::env::var("KEEN_ALLOW_NO_CORPUS").as_deref(),
-            Ok("1"),
-            "corpus {} is absent",
-            corpus.display()
-        );
+    let Some((d, p)) = non_dc_satellite_files() else {
         return;
-    }
+    };
     let r = Pipeline::new(PipelineOptions {
         allow_non_dc: true,
         max_states: 20_000,
         ..quick()
     })
-    .run(
-        &corpus.join("satellite__dc__satellite_u10.ddl"),
-        &corpus.join("satellite__dc__satellite_u10_g1.pdl"),
-    )
+    .run(&d, &p)
     .unwrap();
     assert_eq!(r.exit_code(), 1, "{}", render_text(&r));
     let n = r.native_dc.as_ref().unwrap();
@@ -399,7 +362,7 @@ fn a_non_dc_plan_is_refused_by_both_routes() {
 
 #[test]
 fn stage_observer_sees_every_stage_that_runs_in_order() {
-    let (d, p) = rover("p1-w1-f10");
+    let (d, p) = rover_files("p1-w1-f10");
     let read = |path: &PathBuf| {
         SourceFile::new(
             path.display().to_string(),

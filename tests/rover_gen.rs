@@ -3,13 +3,15 @@
 //! `KEEN_REGENERATE=1 cargo test --test rover_gen` rewrites the committed files from the
 //! generator (review the diff before committing it).
 
+mod support;
+
 use std::collections::BTreeSet;
 use std::fs;
 use std::path::{Path, PathBuf};
-use std::process::Command;
 
 use keen::planner::temporal::{check, Algorithm, Stnu};
 use keen::rover::{generate, RoverParams, DOMAIN_FILE, PROBLEM_FILE};
+use support::keen;
 
 fn rover_dir() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR"))
@@ -97,13 +99,6 @@ fn rover_folder_holds_exactly_the_family() {
         }
     }
     assert_eq!(dirs, expected);
-}
-
-fn keen(args: &[&str]) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_keen"))
-        .args(args)
-        .output()
-        .expect("run keen")
 }
 
 #[test]

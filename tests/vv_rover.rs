@@ -7,11 +7,13 @@
 //! an agreement (and fails the test). CI runs the whole family (`cargo test --release`); the
 //! table is printed by `cargo test --release --test vv_rover -- --nocapture rover_family_table`.
 
-use std::path::PathBuf;
+mod support;
+
 use std::time::Duration;
 
 use keen::vv::{validate_plan, PlanDc, Semantics};
-use planner::search::{plan, Options, Outcome};
+use planner::search::Options;
+use support::{rover_default_plan, rover_plan, RoverPlan, NATURES};
 use tga::game::{SolveOptions, Verdict};
 
 /// Game budget per instance: stored symbolic states.
@@ -19,34 +21,21 @@ const BUDGET_STATES: usize = 200_000;
 /// Game budget per instance: seconds.
 const BUDGET_SECS: u64 = 20;
 
-fn rover_dir() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("problems/rover")
-}
-
 /// Plans one instance and validates it; `Err` says why there is no plan (the search space was
 /// exhausted, or a limit stopped it).
 fn run(name: &str, plan_secs: u64, optimal: bool) -> Result<(bool, PlanDc), String> {
-    let dir = rover_dir().join(name);
-    let d = std::fs::read_to_string(dir.join("rover.ddl")).unwrap();
-    let p = std::fs::read_to_string(dir.join("rover.pdl")).unwrap();
-    let (domain, problem) = domain_lang::lower::load(&d, Some(&p)).unwrap();
-    let problem = problem.unwrap();
     let opts = Options {
         time_limit: Some(Duration::from_secs(plan_secs)),
         allow_non_dc: true,
         ..Options::default()
     };
-    let plan = match plan(&domain, &problem, &opts).unwrap() {
-        Outcome::Found { plan, dc, .. } => (plan, dc),
-        Outcome::Exhausted { .. } => return Err("no plan exists (search space exhausted)".into()),
-        Outcome::Limit { which, .. } => return Err(format!("no plan within the {which} limit")),
-    };
+    let RoverPlan { plan, dc, domain } = rover_plan(name, &opts)?;
     let solve = SolveOptions {
         max_states: BUDGET_STATES,
         timeout: Some(Duration::from_secs(BUDGET_SECS)),
     };
-    let r = validate_plan(&plan.0, &domain, Semantics::Standard, optimal, &solve).unwrap();
-    Ok((plan.1, r))
+    let r = validate_plan(&plan, &domain, Semantics::Standard, optimal, &solve).unwrap();
+    Ok((dc, r))
 }
 
 /// The 60-instance table (`--nocapture` prints it): every plan the planner returns is decided
@@ -113,18 +102,10 @@ fn rover_family_table() {
 #[test]
 #[cfg_attr(debug_assertions, ignore = "release only")]
 fn optimal_makespan_agrees_with_the_game_and_bounds_every_run() {
-    use keen::exec::{simulate, Controller, Nature};
+    use keen::exec::{simulate, Controller};
     use keen::vv::{optimal_makespan, with_makespan_deadline};
     for name in ["p1-w1-f0", "p1-w1-f10", "p2-w2-f10", "p3-w2-f10"] {
-        let dir = rover_dir().join(name);
-        let d = std::fs::read_to_string(dir.join("rover.ddl")).unwrap();
-        let p = std::fs::read_to_string(dir.join("rover.pdl")).unwrap();
-        let (domain, problem) = domain_lang::lower::load(&d, Some(&p)).unwrap();
-        let Outcome::Found { plan, .. } =
-            plan(&domain, &problem.unwrap(), &Options::default()).unwrap()
-        else {
-            panic!("{name}: the planner solves this instance");
-        };
+        let RoverPlan { plan, domain, .. } = rover_default_plan(name);
         let best = optimal_makespan(&plan, Semantics::Standard)
             .unwrap()
             .expect("a DC plan has an optimal makespan");
@@ -157,12 +138,7 @@ fn optimal_makespan_agrees_with_the_game_and_bounds_every_run() {
             best - 1
         );
         let c = Controller::from_plan(with_makespan_deadline(&plan, best)).unwrap();
-        for nature in [
-            Nature::Random,
-            Nature::Earliest,
-            Nature::Latest,
-            Nature::Adversarial,
-        ] {
+        for nature in NATURES {
             let r = simulate(&c, nature, 200, 7);
             assert_eq!(r.violations, 0, "{name} {nature:?}");
             assert!(
