@@ -410,8 +410,9 @@ pub enum ResourceKind {
 pub struct Decision<'t> {
     /// Flags (if any) through `)`.
     pub span: Span,
-    /// `<…>` before the name.
-    pub flags: Option<FlagList<'t>>,
+    /// `<…>` before the name (boxed: most decisions have none, and a decision is the
+    /// bulk of a `MEETS` block).
+    pub flags: Option<Box<FlagList<'t>>>,
     /// The value's name.
     pub name: Ident<'t>,
     /// `(` through `)`.

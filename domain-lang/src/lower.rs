@@ -867,7 +867,7 @@ fn flag_list(a: &[&str], b: &[&str]) -> String {
 fn all_flags<'a, 't>(t: &'a ast::TokenDecl<'t>) -> impl Iterator<Item = ast::Flag<'t>> + 'a {
     t.flags
         .iter()
-        .chain(&t.value.flags)
+        .chain(t.value.flags.as_deref())
         .flat_map(|l| l.flags.iter().cloned())
 }
 

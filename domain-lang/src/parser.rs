@@ -1216,7 +1216,7 @@ impl<'t> Parser<'t> {
     fn decision(&mut self) -> Option<Decision<'t>> {
         let start = self.cur_span().start;
         let flags = if self.at(TokenKind::Lt) {
-            Some(self.flag_list()?)
+            Some(Box::new(self.flag_list()?))
         } else {
             None
         };

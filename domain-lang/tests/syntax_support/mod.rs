@@ -120,7 +120,7 @@ fn flags(f: &FlagList) -> Node {
 }
 
 fn decision(d: &Decision) -> Node {
-    let mut kids: Vec<Node> = d.flags.iter().map(flags).collect();
+    let mut kids: Vec<Node> = d.flags.as_deref().map(flags).into_iter().collect();
     kids.push(ident(&d.name));
     let args = d
         .args
