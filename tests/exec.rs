@@ -11,7 +11,7 @@ use keen::exec::{
     ControllerKind, Executive, Nature, Observation, ObservationKind, Rejection, Step,
 };
 use keen::rover::RoverParams;
-use planner::plan::{Controllability, Plan, TimePointId, TokenRole};
+use planner::plan::{Controllability, Plan, TimePointId, TokenId, TokenRole};
 use support::{non_dc_satellite_files, rover_params, GAME_CLASSES, NATURES};
 
 /// Instances of the family's classes that have a DC plan: 1 to 5 pictures, 1 to 4 windows,
@@ -160,11 +160,7 @@ fn executive_rejects_observations_the_plan_does_not_allow() {
     assert_eq!(start % k, 0, "started on a whole unit in this plan");
     let min = token.duration.lb.as_finite().unwrap();
     let max = token.duration.ub.as_finite().unwrap();
-    let at = |d: i64| Observation {
-        kind: ObservationKind::Ended,
-        token: token.id,
-        time: origin + start / k + d,
-    };
+    let at = |d: i64| observation(ObservationKind::Ended, token.id, origin + start / k + d);
     let mut early = Executive::new(&c);
     let mut late = Executive::new(&c);
     for e in [&mut early, &mut late] {
@@ -186,28 +182,16 @@ fn executive_rejects_observations_the_plan_does_not_allow() {
         .find(|t| t.controllability == Controllability::Controllable && t.end.index() != 0)
         .unwrap();
     let r = early
-        .observe(Observation {
-            kind: ObservationKind::Ended,
-            token: ctl.id,
-            time: 1,
-        })
+        .observe(observation(ObservationKind::Ended, ctl.id, 1))
         .unwrap_err();
     assert!(r.rule.contains("controllable"), "{r}");
     // Unknown tokens, and window observations of planned tokens.
     let r = early
-        .observe(Observation {
-            kind: ObservationKind::Ended,
-            token: planner::plan::TokenId(9999),
-            time: 1,
-        })
+        .observe(observation(ObservationKind::Ended, TokenId(9999), 1))
         .unwrap_err();
     assert!(r.rule.contains("no such token"), "{r}");
     let r = early
-        .observe(Observation {
-            kind: ObservationKind::WindowClosed,
-            token: token.id,
-            time: 1,
-        })
+        .observe(observation(ObservationKind::WindowClosed, token.id, 1))
         .unwrap_err();
     assert!(r.rule.contains("not an observation window"), "{r}");
     // A window fixed by the plan: accepted at its time, rejected off it.
@@ -218,24 +202,21 @@ fn executive_rejects_observations_the_plan_does_not_allow() {
         .unwrap();
     let fixed = w.end_window.lb.as_finite().unwrap();
     early
-        .observe(Observation {
-            kind: ObservationKind::WindowClosed,
-            token: w.id,
-            time: fixed,
-        })
+        .observe(observation(ObservationKind::WindowClosed, w.id, fixed))
         .unwrap();
     let r = early
-        .observe(Observation {
-            kind: ObservationKind::WindowClosed,
-            token: w.id,
-            time: fixed + 1,
-        })
+        .observe(observation(ObservationKind::WindowClosed, w.id, fixed + 1))
         .unwrap_err();
     assert!(r.rule.contains("outside the plan's window"), "{r}");
     assert_eq!(r.bound, format!("[{fixed}, {fixed}]"));
     // Silence past the latest end is overdue.
     let err = silence_until_rejected(&mut Executive::new(&c), 0, k);
     assert!(err.rule.contains("overdue"), "{err}");
+}
+
+/// What nature tells the executive.
+fn observation(kind: ObservationKind, token: TokenId, time: i64) -> Observation {
+    Observation { kind, token, time }
 }
 
 /// Steps `e` from tick `t` on, nature silent, until time point `p` is executed; every command
@@ -518,11 +499,8 @@ fn strategy_executive_rejects_what_the_plan_does_not_allow() {
         step_until_executed(e, drilling.start, 0);
         e.schedule()[drilling.start.index()].unwrap() / k
     };
-    let at = |s: i64, d: i64| Observation {
-        kind: ObservationKind::Ended,
-        token: drilling.id,
-        time: c.plan().origin + s + d,
-    };
+    let at =
+        |s: i64, d: i64| observation(ObservationKind::Ended, drilling.id, c.plan().origin + s + d);
     let mut e = Executive::new(&c);
     let s = started(&mut e);
     let r = e.observe(at(s, 4)).unwrap_err();

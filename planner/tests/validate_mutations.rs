@@ -47,6 +47,17 @@ fn find(plan: &Plan, value: &str) -> (usize, usize) {
 }
 
 /// Renumber token ids densely after removing tokens.
+/// The contingent link that ends the first `value` token.
+fn contingent_of<'a>(plan: &'a mut Plan, value: &str) -> &'a mut planner::plan::ContingentLink {
+    let (ti, k) = find(plan, value);
+    let end = plan.timelines[ti].tokens[k].end;
+    plan.network
+        .contingents
+        .iter_mut()
+        .find(|l| l.contingent == end)
+        .unwrap()
+}
+
 fn renumber(plan: &mut Plan) {
     let mut i = 0;
     for tl in &mut plan.timelines {
@@ -137,16 +148,8 @@ fn loosening_a_synchronization_link_is_caught() {
 #[test]
 fn breaking_durations_and_contingency_is_caught() {
     let (d, p, mut plan) = rover("p1-w1-f10");
-    let (ti, k) = find(&plan, "GoingTo");
-    let end = plan.timelines[ti].tokens[k].end;
     // Nature's range narrowed by the plan: the contingent link must be the value's [10, 20].
-    let link = plan
-        .network
-        .contingents
-        .iter_mut()
-        .find(|l| l.contingent == end)
-        .unwrap();
-    link.bounds = Interval::finite(10, 15);
+    contingent_of(&mut plan, "GoingTo").bounds = Interval::finite(10, 15);
     assert!(kinds(&d, &p, &plan).contains(&ViolationKind::Duration));
     // Nature's duration turned into the executive's: the contingent link becomes a requirement.
     let (d, p, mut plan) = rover("p1-w1-f10");
@@ -206,14 +209,7 @@ fn an_inconsistent_network_is_caught() {
 #[test]
 fn observations_must_keep_natures_windows() {
     let (d, p, mut plan) = rover("p1-w1-f10");
-    let (ti, k) = find(&plan, "Visible");
-    let end = plan.timelines[ti].tokens[k].end;
-    let link = plan
-        .network
-        .contingents
-        .iter_mut()
-        .find(|l| l.contingent == end)
-        .unwrap();
+    let link = contingent_of(&mut plan, "Visible");
     link.bounds = Interval::finite(
         link.bounds.lb.as_finite().unwrap() - 5,
         link.bounds.ub.as_finite().unwrap(),
