@@ -8,7 +8,8 @@ use std::process::{Command as Process, Stdio};
 
 use keen::exec::{
     drill_radio_plan, rover_instance, rover_plan, simulate, Controller, ControllerError,
-    ControllerKind, Executive, Nature, Observation, ObservationKind, Rejection, Step,
+    ControllerKind, Executive, Nature, Observation, ObservationKind, Rejection, SimulationReport,
+    Step,
 };
 use keen::rover::RoverParams;
 use planner::plan::{Controllability, Plan, TimePointId, TokenId, TokenRole};
@@ -37,16 +38,34 @@ fn controller(p: RoverParams) -> Controller {
 /// The count; CI runs the tests in release. Unoptimised builds run a tenth of it.
 const RUNS: usize = if cfg!(debug_assertions) { 100 } else { 1000 };
 
+/// Plays `c` against every nature, [`RUNS`] runs from `seed` each: no run may break the plan.
+/// Returns the reports, nature by nature, for further checks.
+fn unbroken_runs(c: &Controller, seed: u64, what: &str) -> Vec<SimulationReport> {
+    NATURES
+        .iter()
+        .map(|&nature| {
+            let r = simulate(c, nature, RUNS, seed);
+            assert_eq!(
+                r.violations,
+                0,
+                "{what} {nature:?} {:?}: {}",
+                c.kind(),
+                r.to_text()
+            );
+            r
+        })
+        .collect()
+}
+
 #[test]
 fn dc_rover_plans_never_break_in_1000_runs_per_nature() {
     for p in classes() {
         let c = controller(p);
-        for nature in NATURES {
-            let r = simulate(&c, nature, RUNS, 42);
-            assert_eq!(r.violations, 0, "{p:?} {nature:?}: {:?}", r.first_failure);
+        for r in unbroken_runs(&c, 42, &format!("{p:?}")) {
             assert!(
                 r.min - 1e-9 <= r.mean && r.mean <= r.max + 1e-9,
-                "{p:?} {nature:?}: {r:?}"
+                "{p:?} {:?}: {r:?}",
+                r.nature
             );
             assert!(r.max <= c.plan().horizon as f64);
         }
@@ -402,16 +421,8 @@ fn strategy_controller_never_breaks_the_plan_and_agrees_with_the_dispatcher() {
         assert_eq!(s.kind(), ControllerKind::TgaStrategy);
         let d = Controller::from_plan(plan).expect("DC");
         assert_eq!(s.ticks_per_unit(), d.ticks_per_unit());
-        for nature in NATURES {
-            for c in [&s, &d] {
-                let r = simulate(c, nature, RUNS, 11);
-                assert_eq!(
-                    r.violations,
-                    0,
-                    "{after:?} x{goals} {nature:?} {:?}: {}",
-                    c.kind(),
-                    r.to_text()
-                );
+        for c in [&s, &d] {
+            for r in unbroken_runs(c, 11, &format!("{after:?} x{goals}")) {
                 assert!(r.min >= 7.0, "{}", r.to_text());
             }
         }
@@ -692,17 +703,8 @@ fn rover_strategy_controllers_never_break_the_plan() {
         let s = Controller::from_strategy(plan.clone(), &d, &opts)
             .unwrap_or_else(|e| panic!("{p:?}: {e}"));
         let n = Controller::from_plan(plan).unwrap();
-        for nature in NATURES {
-            for c in [&s, &n] {
-                let r = simulate(c, nature, RUNS, 5);
-                assert_eq!(
-                    r.violations,
-                    0,
-                    "{p:?} {nature:?} {:?}: {}",
-                    c.kind(),
-                    r.to_text()
-                );
-            }
+        for c in [&s, &n] {
+            unbroken_runs(c, 5, &format!("{p:?}"));
         }
     }
 }
