@@ -3,7 +3,7 @@
 mod support;
 
 use std::io::Write;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::{Command as Process, Stdio};
 
 use keen::exec::{
@@ -273,24 +273,27 @@ fn write_controller(name: &str, c: &Controller) -> PathBuf {
     p
 }
 
-#[test]
-fn json_lines_protocol_through_the_binary() {
-    let c = controller(rover_params(1, 1, 10));
-    let path = write_controller("protocol.json", &c);
+/// `keen execute --controller <controller>` with `input` on stdin.
+fn execute(controller: &Path, input: &[u8]) -> std::process::Output {
     let mut child = Process::new(env!("CARGO_BIN_EXE_keen"))
         .args(["execute", "--controller"])
-        .arg(&path)
+        .arg(controller)
         .stdin(Stdio::piped())
         .stdout(Stdio::piped())
         .spawn()
         .unwrap();
-    child
-        .stdin
-        .take()
-        .unwrap()
-        .write_all(b"not json\n{\"now\": 0}\n{\"observe\": \"ended\"}\n\n")
-        .unwrap();
-    let out = child.wait_with_output().unwrap();
+    child.stdin.take().unwrap().write_all(input).unwrap();
+    child.wait_with_output().unwrap()
+}
+
+#[test]
+fn json_lines_protocol_through_the_binary() {
+    let c = controller(rover_params(1, 1, 10));
+    let path = write_controller("protocol.json", &c);
+    let out = execute(
+        &path,
+        b"not json\n{\"now\": 0}\n{\"observe\": \"ended\"}\n\n",
+    );
     assert_eq!(out.status.code(), Some(0));
     let lines: Vec<serde_json::Value> = String::from_utf8(out.stdout)
         .unwrap()
@@ -317,24 +320,11 @@ fn protocol_reports_a_rejected_observation_and_exits_1() {
         .tokens()
         .find(|t| t.controllability == Controllability::Controllable && t.end.index() != 0)
         .unwrap();
-    let mut child = Process::new(env!("CARGO_BIN_EXE_keen"))
-        .args(["execute", "--controller"])
-        .arg(&path)
-        .stdin(Stdio::piped())
-        .stdout(Stdio::piped())
-        .spawn()
-        .unwrap();
     let line = format!(
         "{{\"observe\": \"ended\", \"token\": {}, \"time\": 1}}\n",
         ctl.id.0
     );
-    child
-        .stdin
-        .take()
-        .unwrap()
-        .write_all(line.as_bytes())
-        .unwrap();
-    let out = child.wait_with_output().unwrap();
+    let out = execute(&path, line.as_bytes());
     assert_eq!(out.status.code(), Some(1));
     let text = String::from_utf8(out.stdout).unwrap();
     let last: serde_json::Value = serde_json::from_str(text.lines().last().unwrap()).unwrap();
