@@ -38,6 +38,12 @@ fn plan(d: &str, p: &str, extra: &[&str]) -> (i32, String, String) {
     keen(&args)
 }
 
+fn verify(d: &str, p: &str, plan: &str, extra: &[&str]) -> (i32, String, String) {
+    let mut args = vec!["verify", "--domain", d, "--problem", p, "--plan", plan];
+    args.extend_from_slice(extra);
+    keen(&args)
+}
+
 fn json(s: &str) -> serde_json::Value {
     serde_json::from_str(s).unwrap_or_else(|e| panic!("{e}: {s}"))
 }
@@ -59,15 +65,7 @@ fn plan_then_verify_a_rover_instance() {
     ] {
         assert!(stdout.contains(needle), "{needle}: {stdout}");
     }
-    let (code, stdout, _) = keen(&[
-        "verify",
-        "--domain",
-        &d,
-        "--problem",
-        &p,
-        "--plan",
-        out.to_str().unwrap(),
-    ]);
+    let (code, stdout, _) = verify(&d, &p, out.to_str().unwrap(), &[]);
     assert_eq!(code, 0, "{stdout}");
     assert!(stdout.contains("plan is valid"));
     // The JSON report carries the same plan, every stage, and the timings apart.
@@ -240,17 +238,7 @@ fn verify_rejects_a_tampered_plan() {
         .replace("\"GoingTo\"", "\"Flying\"");
     let bad = tmp("p1-bad.json");
     std::fs::write(&bad, text).unwrap();
-    let (code, stdout, _) = keen(&[
-        "verify",
-        "--domain",
-        &d,
-        "--problem",
-        &p,
-        "--plan",
-        bad.to_str().unwrap(),
-        "--format",
-        "json",
-    ]);
+    let (code, stdout, _) = verify(&d, &p, bad.to_str().unwrap(), &["--format", "json"]);
     assert_eq!(code, 1, "{stdout}");
     let v: serde_json::Value = serde_json::from_str(&stdout).unwrap();
     assert_eq!(v["valid"], false);
@@ -275,7 +263,7 @@ fn input_errors_and_limits_have_their_exit_codes() {
         assert_eq!(code, 2, "{flag}: {stderr}");
         assert!(stderr.contains(flag), "{stderr}");
     }
-    let (code, _, _) = keen(&["verify", "--domain", &d, "--problem", &p, "--plan", &d]);
+    let (code, _, _) = verify(&d, &p, &d, &[]);
     assert_eq!(code, 2);
     // A syntax error: file:line:col in the report.
     let bad = tmp("bad.pdl");
