@@ -1466,45 +1466,43 @@ impl DomainLowerer {
     }
 
     fn meets(&mut self, v: ValueId, head_vars: &[Slot], m: &ast::MeetsBlock) -> Vec<Transition> {
-        let ty = self.dom.values[v].component_type;
-        // Parameter types are copied (they are few) so that `self` stays free for reporting;
-        // the scratch lists here are inline for the usual sizes: this is the hot loop of
-        // lowering.
-        let from_params: SmallVec<[ParamTypeId; 4]> =
-            self.dom.values[v].params.iter().copied().collect();
-        // Successors, with their variables.
-        struct Succ<'a> {
-            to: ValueId,
-            vars: SmallVec<[Slot<'a>; 4]>,
-            t: Transition,
-        }
-        let mut succs: SmallVec<[Succ; 4]> = SmallVec::new();
+        // The hot loop of lowering: the model is only read here (its borrow is apart from the
+        // diagnostics'), and the scratch lists are inline for the usual sizes.
+        let (dom, cx) = (&self.dom, &mut self.cx);
+        let ty = dom.values[v].component_type;
+        let from_params = &dom.values[v].params[..];
+        let successors = m
+            .elements
+            .iter()
+            .filter(|e| matches!(e, ast::MeetsElement::Successor(_)))
+            .count();
+        // The transitions, and beside each the variables its successor introduces.
+        let mut transitions: Vec<Transition> = Vec::with_capacity(successors);
+        let mut succ_vars: SmallVec<[SmallVec<[Slot; 4]>; 4]> = SmallVec::new();
         for el in &m.elements {
             let ast::MeetsElement::Successor(d) = el else {
                 continue;
             };
-            let values = &self.dom.component_types[ty].values;
-            let Some(to) = self.dom.value_by_name(ty, &d.name.text) else {
-                let names: Vec<String> = values
+            let Some(to) = dom.value_by_name(ty, d.name.text) else {
+                let names = dom.component_types[ty]
+                    .values
                     .iter()
-                    .map(|&w| self.dom.values[w].name.clone())
-                    .collect();
-                let tname = self.dom.component_types[ty].name.clone();
-                self.cx.unknown(
+                    .map(|&w| dom.values[w].name.as_str());
+                let tname = &dom.component_types[ty].name;
+                cx.unknown(
                     "E0209",
                     "value",
                     &d.name,
                     &format!(": successors must be values of `{tname}`"),
-                    names.iter().map(String::as_str),
+                    names,
                 );
-                self.cx.break_args(d);
+                cx.break_args(d);
                 continue;
             };
-            let to_params: SmallVec<[ParamTypeId; 4]> =
-                self.dom.values[to].params.iter().copied().collect();
-            self.cx.arity(&d.name.text, to_params.len(), d);
+            let to_params = &dom.values[to].params[..];
+            cx.arity(d.name.text, to_params.len(), d);
             if d.args.len() != to_params.len() {
-                self.cx.break_args(d);
+                cx.break_args(d);
                 continue;
             }
             let mut t = Transition {
@@ -1518,9 +1516,9 @@ impl DomainLowerer {
                 let p = TransitionParam::To(j as u32);
                 let ty_j = to_params[j];
                 if let Some(b) = &a.binding {
-                    match literal_value(&self.dom, ty_j, b) {
+                    match literal_value(dom, ty_j, b) {
                         Ok(val) => t.constraints.push(binding_constraint(p, val)),
-                        Err(e) => self.cx.push(e),
+                        Err(e) => cx.push(e),
                     }
                 }
                 // A head variable or an earlier argument of the same successor: equality.
@@ -1537,16 +1535,17 @@ impl DomainLowerer {
                     });
                 match earlier {
                     Some((q, ty_q)) => {
-                        if compatible(&self.dom, ty_q, ty_j) {
-                            t.constraints.push(equality(&self.dom, ty_j, q, p));
+                        if compatible(dom, ty_q, ty_j) {
+                            t.constraints.push(equality(dom, ty_j, q, p));
                         } else {
-                            self.cx.push(var_type_clash(&self.dom, &a.var, ty_q, ty_j));
+                            cx.push(var_type_clash(dom, &a.var, ty_q, ty_j));
                         }
                     }
                     None => vars.push(slot),
                 }
             }
-            succs.push(Succ { to, vars, t });
+            transitions.push(t);
+            succ_vars.push(vars);
         }
         // Constraints: attached to every transition whose scope (head ∪ successor) covers them.
         for el in &m.elements {
@@ -1556,14 +1555,14 @@ impl DomainLowerer {
             let mut attached = false;
             let mut first_error = None;
             let cvars: SmallVec<[&str; 4]> = constraint_vars(c).iter().map(|v| v.text).collect();
-            for s in succs.iter_mut() {
+            for (t, vars) in transitions.iter_mut().zip(&succ_vars) {
                 let known = |name: &str| {
-                    find_slot(head_vars, name).is_some() || find_slot(&s.vars, name).is_some()
+                    find_slot(head_vars, name).is_some() || find_slot(vars, name).is_some()
                 };
                 if !cvars.iter().all(|v| known(v)) {
                     continue;
                 }
-                let to_params = &self.dom.values[s.to].params;
+                let to_params = &dom.values[t.to].params;
                 let mut resolve = |var: &ast::Var| {
                     let name = var.text;
                     if let Some(h) = find_slot(head_vars, name) {
@@ -1572,12 +1571,12 @@ impl DomainLowerer {
                             from_params[h.index as usize],
                         ));
                     }
-                    find_slot(&s.vars, name)
+                    find_slot(vars, name)
                         .map(|e| (TransitionParam::To(e.index), to_params[e.index as usize]))
                 };
-                match self.cx.constraint(&self.dom, c, &mut resolve, &[]) {
+                match cx.constraint(dom, c, &mut resolve, &[]) {
                     Ok(k) => {
-                        s.t.constraints.extend(k);
+                        t.constraints.extend(k);
                         attached = true;
                     }
                     Err(e) => {
@@ -1586,62 +1585,13 @@ impl DomainLowerer {
                 }
             }
             if let Some(e) = first_error {
-                self.cx.push(e);
+                cx.push(e);
             } else if !attached {
-                self.unattached_constraint(
-                    c,
-                    head_vars,
-                    &succs.iter().map(|s| s.vars.as_slice()).collect::<Vec<_>>(),
-                );
+                let succs: SmallVec<[&[Slot]; 4]> = succ_vars.iter().map(|v| &v[..]).collect();
+                unattached_constraint(cx, c, head_vars, &succs);
             }
         }
-        succs.into_iter().map(|s| s.t).collect()
-    }
-
-    fn unattached_constraint(
-        &mut self,
-        c: &ast::ParamConstraint,
-        head: &[Slot],
-        succs: &[&[Slot]],
-    ) {
-        let known = |name: &str| {
-            find_slot(head, name).is_some() || succs.iter().any(|s| find_slot(s, name).is_some())
-        };
-        let all: Vec<&str> = head
-            .iter()
-            .chain(succs.iter().flat_map(|s| s.iter()))
-            .map(|x| x.name)
-            .collect();
-        let vars = constraint_vars(c);
-        if vars.iter().any(|v| self.cx.broken.contains(v.text)) {
-            return;
-        }
-        if let Some(v) = vars.iter().find(|v| !known(v.text)) {
-            self.cx.push(
-                Diagnostic::error(
-                    "E0214",
-                    format!("unknown parameter variable `{}`", v.text),
-                    v.span,
-                )
-                .with_label("not a parameter of this value or of one of its successors")
-                .with_suggestion(&v.text, all),
-            );
-        } else if succs.is_empty() {
-            self.cx.push(
-                Diagnostic::error(
-                    "E0215",
-                    "parameter constraint in a MEETS block without successors",
-                    c.span,
-                )
-                .with_label("constrains no transition"),
-            );
-        } else {
-            self.cx.push(
-                Diagnostic::error("E0215", "this constraint relates parameters of different successors", c.span)
-                    .with_label("no single transition has all these parameters")
-                    .with_note("each successor is a separate transition; a constraint may mention the value's parameters and those of one successor"),
-            );
-        }
+        transitions
     }
 
     fn component(&mut self, c: &ast::Component) {
@@ -1949,6 +1899,49 @@ fn find_slot<'s, 'a>(slots: &'s [Slot<'a>], name: &str) -> Option<&'s Slot<'a>> 
 fn same(a: &str, b: &str) -> bool {
     let (a, b) = (a.as_bytes(), b.as_bytes());
     a.len() == b.len() && a.iter().zip(b).all(|(x, y)| x == y)
+}
+
+/// Report a `MEETS` constraint that no transition took: an unknown variable, no successor,
+/// or variables of different successors.
+fn unattached_constraint(cx: &mut Cx, c: &ast::ParamConstraint, head: &[Slot], succs: &[&[Slot]]) {
+    let known = |name: &str| {
+        find_slot(head, name).is_some() || succs.iter().any(|s| find_slot(s, name).is_some())
+    };
+    let all: Vec<&str> = head
+        .iter()
+        .chain(succs.iter().flat_map(|s| s.iter()))
+        .map(|x| x.name)
+        .collect();
+    let vars = constraint_vars(c);
+    if vars.iter().any(|v| cx.broken.contains(v.text)) {
+        return;
+    }
+    if let Some(v) = vars.iter().find(|v| !known(v.text)) {
+        cx.push(
+            Diagnostic::error(
+                "E0214",
+                format!("unknown parameter variable `{}`", v.text),
+                v.span,
+            )
+            .with_label("not a parameter of this value or of one of its successors")
+            .with_suggestion(&v.text, all),
+        );
+    } else if succs.is_empty() {
+        cx.push(
+            Diagnostic::error(
+                "E0215",
+                "parameter constraint in a MEETS block without successors",
+                c.span,
+            )
+            .with_label("constrains no transition"),
+        );
+    } else {
+        cx.push(
+                Diagnostic::error("E0215", "this constraint relates parameters of different successors", c.span)
+                    .with_label("no single transition has all these parameters")
+                    .with_note("each successor is a separate transition; a constraint may mention the value's parameters and those of one successor"),
+            );
+    }
 }
 
 fn constraint_vars<'a>(c: &'a ast::ParamConstraint) -> SmallVec<[&'a ast::Var<'a>; 4]> {
