@@ -292,7 +292,7 @@ fn equates(rule: &SyncRule, p: SyncParam, q: SyncParam) -> bool {
             op: CmpOp::Eq,
             rhs: 0,
         } => {
-            let mut t = terms.clone();
+            let mut t = terms.to_vec();
             t.sort_unstable();
             let (mut a, mut b) = (vec![(1, p), (-1, q)], vec![(-1, p), (1, q)]);
             a.sort_unstable();

@@ -770,7 +770,7 @@ fn literal_value(dom: &Domain, ty: ParamTypeId, lit: &Literal) -> Result<ParamVa
 fn binding_constraint<P>(p: P, v: ParamValue) -> ParamConstraint<P> {
     match v {
         ParamValue::Number(n) => ParamConstraint::Linear {
-            terms: vec![(1, p)],
+            terms: smallvec::smallvec![(1, p)],
             op: ast::CmpOp::Eq,
             rhs: n,
         },
@@ -786,7 +786,7 @@ fn binding_constraint<P>(p: P, v: ParamValue) -> ParamConstraint<P> {
 fn equality<P: Ord + Copy>(dom: &Domain, ty: ParamTypeId, p: P, q: P) -> ParamConstraint<P> {
     match dom.param_types[ty].kind {
         ParamTypeKind::Numeric { .. } => {
-            let mut terms = vec![(1, p), (-1, q)];
+            let mut terms: SmallVec<[(i64, P); 2]> = smallvec::smallvec![(1, p), (-1, q)];
             terms.sort_by_key(|a| a.1);
             ParamConstraint::Linear {
                 terms,

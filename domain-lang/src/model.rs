@@ -537,8 +537,9 @@ pub enum ParamConstraint<P> {
     /// `Σ coef·var  op  rhs` over numeric parameters; terms are merged per variable, sorted,
     /// and have non-zero coefficients (`?x = 2*?y + 3` is `x − 2·y = 3`).
     Linear {
-        /// `(coefficient, variable)` terms.
-        terms: Vec<(i64, P)>,
+        /// `(coefficient, variable)` terms (inline up to two: `x = y + c`, `x ≤ c` and the
+        /// like are most constraints).
+        terms: SmallVec<[(i64, P); 2]>,
         /// The operator.
         op: CmpOp,
         /// The constant right-hand side.

@@ -76,7 +76,7 @@ fn linear_constraints_are_normalized() {
     assert_eq!(
         t.constraints,
         vec![ParamConstraint::Linear {
-            terms: vec![(1, TransitionParam::From(0)), (-2, TransitionParam::To(0))],
+            terms: vec![(1, TransitionParam::From(0)), (-2, TransitionParam::To(0))].into(),
             op: CmpOp::Eq,
             rhs: 3,
         }]
@@ -214,7 +214,8 @@ fn relations_become_time_point_constraints() {
                     token: cd0,
                     index: 0
                 }
-            )],
+            )]
+            .into(),
             op: CmpOp::Le,
             rhs: -5
         }]
@@ -251,7 +252,8 @@ fn resources_are_modelled() {
                     token: TokenRef::Target(0),
                     index: 0
                 }
-            )],
+            )]
+            .into(),
             op: CmpOp::Eq,
             rhs: 4
         }]

@@ -185,7 +185,7 @@ impl Params {
         }
         let c = match (self.dom(a), self.dom(b)) {
             (Dom::Int { .. }, Dom::Int { .. }) => ParamConstraint::Linear {
-                terms: vec![(1, a), (-1, b)],
+                terms: vec![(1, a), (-1, b)].into(),
                 op: CmpOp::Eq,
                 rhs: 0,
             },
@@ -437,7 +437,7 @@ mod tests {
         assert_eq!(p.dom(VarId(0)), &Dom::Int { lo: 3, hi: 10 });
         // x0 + 2·x2 <= 4
         p.post(ParamConstraint::Linear {
-            terms: vec![(1, VarId(0)), (2, VarId(2))],
+            terms: vec![(1, VarId(0)), (2, VarId(2))].into(),
             op: CmpOp::Le,
             rhs: 4,
         })
@@ -453,7 +453,7 @@ mod tests {
     fn disequality_prunes_fixed_bound_and_grounding_backtracks() {
         let mut p = store(&[(0, 1), (0, 1)]);
         p.post(ParamConstraint::Linear {
-            terms: vec![(1, VarId(0)), (-1, VarId(1))],
+            terms: vec![(1, VarId(0)), (-1, VarId(1))].into(),
             op: CmpOp::Ne,
             rhs: 0,
         })
@@ -464,7 +464,7 @@ mod tests {
         let mut q = store(&[(2, 2), (2, 2)]);
         assert!(q
             .post(ParamConstraint::Linear {
-                terms: vec![(1, VarId(0)), (-1, VarId(1))],
+                terms: vec![(1, VarId(0)), (-1, VarId(1))].into(),
                 op: CmpOp::Ne,
                 rhs: 0
             })
@@ -519,7 +519,7 @@ mod tests {
             let terms: Vec<(i64, VarId)> =
                 merged.into_iter().filter(|&(_, k)| k != 0).map(|(v, k)| (k, VarId(v))).collect();
             proptest::prop_assume!(!terms.is_empty());
-            let c = ParamConstraint::Linear { terms: terms.clone(), op, rhs };
+            let c = ParamConstraint::Linear { terms: terms.as_slice().into(), op, rhs };
             if p.refutes(&c) {
                 proptest::prop_assert!(p.clone().post(c).is_err());
                 for x in doms[0].0..=doms[0].1 {
