@@ -168,6 +168,26 @@ const CLASS: [u8; 256] = {
     t
 };
 
+/// The token of every byte of class `SINGLE` (a table: one load instead of a dispatch).
+const SINGLE_KIND: [TokenKind; 256] = {
+    let mut t = [TokenKind::Unknown; 256];
+    t[b'{' as usize] = TokenKind::LBrace;
+    t[b'}' as usize] = TokenKind::RBrace;
+    t[b'(' as usize] = TokenKind::LParen;
+    t[b')' as usize] = TokenKind::RParen;
+    t[b'[' as usize] = TokenKind::LBracket;
+    t[b']' as usize] = TokenKind::RBracket;
+    t[b',' as usize] = TokenKind::Comma;
+    t[b';' as usize] = TokenKind::Semi;
+    t[b':' as usize] = TokenKind::Colon;
+    t[b'.' as usize] = TokenKind::Dot;
+    t[b'=' as usize] = TokenKind::Eq;
+    t[b'*' as usize] = TokenKind::Star;
+    t[b'+' as usize] = TokenKind::Plus;
+    t[b'-' as usize] = TokenKind::Minus;
+    t
+};
+
 /// Whether a byte continues a name: `[A-Za-z0-9_@]`.
 const NAME_CHAR: [bool; 256] = {
     let mut t = [false; 256];
@@ -374,22 +394,7 @@ fn lex_into<const GRAMMAR: bool>(
             }
             SINGLE => {
                 i += 1;
-                match b {
-                    b'{' => TokenKind::LBrace,
-                    b'}' => TokenKind::RBrace,
-                    b'(' => TokenKind::LParen,
-                    b')' => TokenKind::RParen,
-                    b'[' => TokenKind::LBracket,
-                    b']' => TokenKind::RBracket,
-                    b',' => TokenKind::Comma,
-                    b';' => TokenKind::Semi,
-                    b':' => TokenKind::Colon,
-                    b'.' => TokenKind::Dot,
-                    b'=' => TokenKind::Eq,
-                    b'*' => TokenKind::Star,
-                    b'+' => TokenKind::Plus,
-                    _ => TokenKind::Minus,
-                }
+                SINGLE_KIND[b as usize]
             }
             _ => {
                 i = unknown_end(text, bytes, i);
@@ -471,6 +476,14 @@ fn truncate(s: &str, max: usize) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn every_single_byte_token_has_its_kind() {
+        for b in 0..=255u8 {
+            let single = CLASS[b as usize] == SINGLE;
+            assert_eq!(single, SINGLE_KIND[b as usize] != TokenKind::Unknown, "{b}");
+        }
+    }
 
     fn kinds(text: &str) -> Vec<(TokenKind, &str)> {
         let mut d = Vec::new();
