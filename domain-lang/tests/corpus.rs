@@ -2,34 +2,15 @@
 //! errors (each `.pdl` with the `.ddl` of the same folder whose DOMAIN name it names), and
 //! lowers to the model the files describe.
 
+mod syntax_support;
+
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 
 use domain_lang::diagnostic::{render_text, SourceFile};
 use domain_lang::lower::analyze;
 use domain_lang::model::{Controllability, Domain, TokenKind};
-
-/// `../shared/corpus/ddl3` relative to the workspace root, or `None` when absent and
-/// `KEEN_ALLOW_NO_CORPUS=1` (otherwise a missing corpus fails the test).
-fn corpus_dir() -> Option<PathBuf> {
-    let manifest = Path::new(env!("CARGO_MANIFEST_DIR"));
-    let root = manifest
-        .ancestors()
-        .find(|d| {
-            std::fs::read_to_string(d.join("Cargo.toml")).is_ok_and(|t| t.contains("[workspace]"))
-        })
-        .expect("workspace root above the crate");
-    let dir = root.join("../shared/corpus/ddl3");
-    if dir.is_dir() {
-        return Some(dir);
-    }
-    let msg = format!("corpus folder {} not found", dir.display());
-    if std::env::var("KEEN_ALLOW_NO_CORPUS").as_deref() == Ok("1") {
-        eprintln!("{msg}; skipped because KEEN_ALLOW_NO_CORPUS=1");
-        return None;
-    }
-    panic!("{msg} (set KEEN_ALLOW_NO_CORPUS=1 to skip the corpus tests)");
-}
+use syntax_support::corpus_dir;
 
 fn files(dir: &Path, ext: &str) -> Vec<PathBuf> {
     let mut v: Vec<PathBuf> = std::fs::read_dir(dir)
