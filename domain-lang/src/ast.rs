@@ -55,7 +55,7 @@ pub struct Var<'t> {
 impl<'t> Var<'t> {
     /// The name without the leading `?`.
     pub fn name(&self) -> &str {
-        self.text.strip_prefix('?').unwrap_or(&self.text)
+        self.text.strip_prefix('?').unwrap_or(self.text)
     }
 }
 
@@ -176,7 +176,7 @@ impl<'t> Flag<'t> {
     /// The flag's text (`"u"`, `"!"`, `"?"`, …).
     pub fn text(&self) -> &str {
         match self {
-            Flag::Name(i) => &i.text,
+            Flag::Name(i) => i.text,
             Flag::Bang(_) => "!",
             Flag::Question(_) => "?",
         }

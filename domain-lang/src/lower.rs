@@ -382,7 +382,7 @@ impl Cx {
             name.span,
         )
         .with_label(format!("not a known {what}"))
-        .with_suggestion(&name.text, cands.iter().copied());
+        .with_suggestion(name.text, cands.iter().copied());
         if d.help.is_none() && !cands.is_empty() && cands.len() <= 8 {
             let list: Vec<String> = cands.iter().map(|c| format!("`{c}`")).collect();
             d = d.with_note(format!("expected one of {}", list.join(", ")));
@@ -466,7 +466,7 @@ impl Cx {
                             v.span,
                         )
                         .with_label("not a parameter of any token in scope")
-                        .with_suggestion(&v.text, known.iter().copied()));
+                        .with_suggestion(v.text, known.iter().copied()));
                     };
                     any_enum |= is_enum_var(ty);
                     vars.push((v, p, ty));
@@ -715,7 +715,7 @@ fn symbol_of(
         n.span,
     )
     .with_label("unknown symbol")
-    .with_suggestion(&n.text, names.iter().copied());
+    .with_suggestion(n.text, names.iter().copied());
     if d.help.is_none() && names.len() <= 8 {
         d = d.with_note(format!("the symbols are {}", names.join(", ")));
     }
@@ -937,7 +937,7 @@ fn resolve_timeline(
 fn resolve_value(cx: &mut Cx, dom: &Domain, tl: TimelineId, d: &ast::Decision) -> Option<ValueId> {
     let tyid = dom.timeline_type(tl);
     let ty = &dom.component_types[tyid];
-    match dom.value_by_name(tyid, &d.name.text) {
+    match dom.value_by_name(tyid, d.name.text) {
         Some(v) => {
             cx.arity(&dom.values[v].name, dom.values[v].params.len(), d);
             (d.args.len() == dom.values[v].params.len()).then_some(v)
@@ -1116,7 +1116,7 @@ impl DomainLowerer {
                         self.cx.duplicate("symbol", v, first);
                         continue;
                     }
-                    spans.insert(&v.text, v.span);
+                    spans.insert(v.text, v.span);
                     let ordinal = symbols.len() as u32;
                     symbols.push(self.dom.symbols.push(Symbol {
                         name: v.text.to_owned(),
@@ -1194,7 +1194,7 @@ impl DomainLowerer {
                         self.cx.broken.insert(sig.name.text.to_owned());
                         continue;
                     }
-                    seen.insert(&sig.name.text, sig.span);
+                    seen.insert(sig.name.text, sig.span);
                     let controllability = if sig.name.text.starts_with('_') {
                         Controllability::Uncontrollable
                     } else {
@@ -1325,7 +1325,7 @@ impl DomainLowerer {
     fn value_blocks(&mut self, ty: ComponentTypeId, sv: &ast::StateVariableType) {
         for decl in &sv.values {
             let values = &self.dom.component_types[ty].values;
-            let Some(v) = self.dom.value_by_name(ty, &decl.head.name.text) else {
+            let Some(v) = self.dom.value_by_name(ty, decl.head.name.text) else {
                 let names: Vec<String> = values
                     .iter()
                     .map(|&v| self.dom.values[v].name.clone())
@@ -1366,7 +1366,7 @@ impl DomainLowerer {
     fn value_block(&mut self, v: ValueId, decl: &ast::ValueDecl) {
         let head = &decl.head;
         let arity = self.dom.values[v].params.len();
-        self.cx.arity(&head.name.text, arity, head);
+        self.cx.arity(head.name.text, arity, head);
         // Controllability: `<u>` / `<c>` flags, else the leading `_` convention.
         let (mut u, mut c) = (None, None);
         for f in head.flags.iter().flat_map(|l| &l.flags) {
@@ -1712,7 +1712,7 @@ impl DomainLowerer {
                 continue;
             };
             let idx = targets.len() as u32;
-            labels.insert(&t.label.text, (idx, t.label.span));
+            labels.insert(t.label.text, (idx, t.label.span));
             let vparams = self.dom.values[value].params.clone();
             let args = self.token_args(
                 &mut scope,
@@ -1847,7 +1847,7 @@ impl SyncScope {
     fn get(&self, v: &ast::Var) -> Option<(SyncParam, ParamTypeId)> {
         self.vars
             .iter()
-            .find(|x| same(&x.0, &v.text))
+            .find(|x| same(&x.0, v.text))
             .map(|x| (x.1, x.2))
     }
     fn names(&self) -> Vec<&str> {
@@ -1924,7 +1924,7 @@ fn unattached_constraint(cx: &mut Cx, c: &ast::ParamConstraint, head: &[Slot], s
                 v.span,
             )
             .with_label("not a parameter of this value or of one of its successors")
-            .with_suggestion(&v.text, all),
+            .with_suggestion(v.text, all),
         );
     } else if succs.is_empty() {
         cx.push(
@@ -2011,7 +2011,7 @@ impl<'d> ProblemLowerer<'d> {
                 continue;
             }
             if let Some(id) = self.token(t) {
-                labels.insert(&t.label.text, (id, t.label.span));
+                labels.insert(t.label.text, (id, t.label.span));
             }
         }
         for st in &ast.statements {

@@ -657,7 +657,7 @@ impl<'t> Parser<'t> {
             .with_label(
                 "expected `SingletonStateVariable`, `SimpleGroundStateVariable`, `RenewableResource` or `ConsumableResource`",
             )
-            .with_suggestion(&kind.text, COMP_TYPE_KINDS);
+            .with_suggestion(kind.text, COMP_TYPE_KINDS);
             self.push(d);
             return None;
         };
@@ -894,7 +894,7 @@ impl<'t> Parser<'t> {
 
     fn timeline(&mut self) -> Option<Timeline<'t>> {
         let kind_id = self.ident();
-        let Some(kind) = TimelineKind::from_keyword(&kind_id.text) else {
+        let Some(kind) = TimelineKind::from_keyword(kind_id.text) else {
             let d = Diagnostic::error(
                 codes::UNKNOWN_TIMELINE_KIND,
                 format!("unknown timeline kind `{}`", kind_id.text),
@@ -903,7 +903,7 @@ impl<'t> Parser<'t> {
             .with_label(
                 "expected `FLEXIBLE`, `BOUNDED`, `ESTA_LIGHT` or `ESTA_LIGHT_MAX_CONSUMPTION`",
             )
-            .with_suggestion(&kind_id.text, TimelineKind::ALL.map(TimelineKind::keyword));
+            .with_suggestion(kind_id.text, TimelineKind::ALL.map(TimelineKind::keyword));
             self.push(d);
             return None;
         };
