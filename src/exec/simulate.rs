@@ -5,7 +5,8 @@ use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use serde::Serialize;
 
-use planner::temporal::TimePointId;
+use planner::temporal::play::{play, Executor, Move};
+use planner::temporal::{NatureStrategy, Simulation, TimePointId};
 
 use super::{Controller, Executive, Step};
 
@@ -23,14 +24,6 @@ pub enum Nature {
     /// controller commitment when allowed (else at its maximum), run 1 all at the maximum,
     /// run 2 all at the minimum, later runs a seeded mix of the three, per contingent link.
     Adversarial,
-}
-
-#[derive(Clone, Copy, PartialEq, Eq)]
-enum Choice {
-    Uniform,
-    Min,
-    Max,
-    Reactive,
 }
 
 /// One simulated execution.
@@ -112,86 +105,35 @@ pub fn simulate(c: &Controller, nature: Nature, runs: usize, seed: u64) -> Simul
 /// One run.
 pub fn run_once(c: &Controller, nature: Nature, run: usize, rng: &mut impl Rng) -> RunOutcome {
     let n = c.len();
-    let choices: Vec<Choice> = (0..n)
+    let choices: Vec<NatureStrategy> = (0..n)
         .map(|_| match (nature, run) {
-            (Nature::Random, _) => Choice::Uniform,
-            (Nature::Earliest, _) => Choice::Min,
-            (Nature::Latest, _) => Choice::Max,
-            (Nature::Adversarial, 0) => Choice::Reactive,
-            (Nature::Adversarial, 1) => Choice::Max,
-            (Nature::Adversarial, 2) => Choice::Min,
-            (Nature::Adversarial, _) => {
-                [Choice::Min, Choice::Max, Choice::Reactive][rng.gen_range(0..3)]
-            }
+            (Nature::Random, _) => NatureStrategy::Uniform,
+            (Nature::Earliest, _) => NatureStrategy::Earliest,
+            (Nature::Latest, _) => NatureStrategy::Latest,
+            (Nature::Adversarial, 0) => NatureStrategy::Reactive,
+            (Nature::Adversarial, 1) => NatureStrategy::Latest,
+            (Nature::Adversarial, 2) => NatureStrategy::Earliest,
+            (Nature::Adversarial, _) => [
+                NatureStrategy::Earliest,
+                NatureStrategy::Latest,
+                NatureStrategy::Reactive,
+            ][rng.gen_range(0..3)],
         })
         .collect();
-    let mut exec = Executive::new(c);
-    let mut fire: Vec<Option<i64>> = vec![None; n];
-    let mut window: Vec<Option<(i64, i64)>> = vec![None; n];
-    let mut violations = Vec::new();
-    let mut now = 0i64;
-    // Each iteration executes or observes at least one point, or advances time.
-    for _ in 0..4 * (n + 2) * (n + 2) {
-        for &(p, ..) in &c.nature {
-            let f = &mut fire[p.index()];
-            if *f == Some(now) {
-                *f = None;
-                if let Err(r) = exec.observe_tick(p, now) {
-                    violations.push(format!("executive rejected nature: {r}"));
-                }
-            }
-        }
-        if !violations.is_empty() {
-            break;
-        }
-        let step = match exec.step(now) {
-            Ok(s) => s,
-            Err(r) => {
-                violations.push(r.to_string());
-                break;
-            }
-        };
-        let acted = matches!(step, Step::Act { .. });
-        for &(p, a, lo, hi) in &c.nature {
-            let p = p.index();
-            let Some(ta) = exec.schedule()[a.index()] else {
-                continue;
-            };
-            if window[p].is_none() && exec.schedule()[p].is_none() {
-                let (lo, hi) = (ta + lo, ta + hi);
-                window[p] = Some((lo, hi));
-                fire[p] = Some(match choices[p] {
-                    Choice::Uniform => rng.gen_range(lo..=hi),
-                    Choice::Min => lo,
-                    Choice::Max | Choice::Reactive => hi,
-                });
-            }
-            if acted && choices[p] == Choice::Reactive {
-                if let (Some((lo, hi)), Some(f)) = (window[p], fire[p]) {
-                    if lo <= now + 1 && now < hi && now + 1 < f {
-                        fire[p] = Some(now + 1);
-                    }
-                }
-            }
-        }
-        let next = match step {
-            Step::Done => break,
-            Step::Act { .. } => continue,
-            Step::Wait { until } => until,
-        };
-        let next_fire = fire.iter().flatten().min().copied();
-        now = match (next, next_fire) {
-            (Some(a), Some(b)) => a.min(b),
-            (Some(a), None) | (None, Some(a)) => a,
-            (None, None) => {
-                violations.push(format!("stuck at tick {now}: nothing can happen"));
-                break;
-            }
-        };
-    }
-    let schedule: Vec<Option<i64>> = (0..c.len())
-        .map(|p| exec.schedule()[p].map(|t| t - c.observation_delay(TimePointId(p as u32))))
-        .collect();
+    let mut exec = Played {
+        c,
+        exec: Executive::new(c),
+    };
+    let Simulation {
+        schedule,
+        mut violations,
+    } = play(
+        &mut exec,
+        &c.nature,
+        |p| choices[p.index()],
+        4 * (n + 2) * (n + 2),
+        rng,
+    );
     if violations.is_empty() {
         violations = c.violations_of(&schedule);
     }
@@ -211,6 +153,41 @@ pub fn run_once(c: &Controller, nature: Nature, run: usize, rng: &mut impl Rng) 
         schedule,
         duration: last as f64 / c.ticks_per_unit() as f64,
         violations,
+    }
+}
+
+/// The executive as the planner's tick loop drives it.
+struct Played<'a> {
+    c: &'a Controller,
+    exec: Executive<'a>,
+}
+
+impl Executor for Played<'_> {
+    fn observe(&mut self, p: TimePointId, tick: i64) -> Result<(), String> {
+        self.exec
+            .observe_tick(p, tick)
+            .map_err(|r| format!("executive rejected nature: {r}"))
+    }
+
+    fn decide(&mut self, now: i64) -> Result<Move, String> {
+        match self.exec.step(now) {
+            Ok(Step::Act { .. }) => Ok(Move::Acted),
+            Ok(Step::Wait { until }) => Ok(Move::Wait(until)),
+            Ok(Step::Done) => Ok(Move::Done),
+            Err(r) => Err(r.to_string()),
+        }
+    }
+
+    fn schedule(&self) -> &[Option<i64>] {
+        self.exec.schedule()
+    }
+
+    fn observation_delay(&self, p: TimePointId) -> i64 {
+        self.c.observation_delay(p)
+    }
+
+    fn points(&self) -> usize {
+        self.c.len()
     }
 }
 

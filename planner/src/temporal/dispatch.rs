@@ -16,6 +16,7 @@ use rand::Rng;
 use serde::Serialize;
 
 use super::graph::{Kind, Net};
+use super::play::{play, Executor, Move};
 use super::{add, Semantics, Stnu, TemporalError, TimePointId};
 
 const INF: i64 = i64::MAX;
@@ -340,10 +341,7 @@ impl<'a> Dispatcher<'a> {
             }
         }
         let mut executed = Vec::new();
-        loop {
-            let Some(x) = (0..n).find(|&x| self.executable(x, now)) else {
-                break;
-            };
+        while let Some(x) = (0..n).find(|&x| self.executable(x, now)) {
             self.record(x, now);
             executed.push(TimePointId(x as u32));
         }
@@ -380,7 +378,7 @@ impl<'a> Dispatcher<'a> {
     }
 }
 
-/// How nature picks contingent durations in [`simulate`].
+/// How nature picks contingent durations in [`simulate`] (and [`super::play::play`]).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum NatureStrategy {
     /// Uniform in the interval.
@@ -405,8 +403,8 @@ pub struct Simulation {
     pub violations: Vec<String>,
 }
 
-/// Runs the dispatcher against nature and checks the original constraints of `stnu` on the
-/// resulting schedule.
+/// Runs the dispatcher against nature (by the rules of [`super::play::play`]) and checks the
+/// original constraints of `stnu` on the resulting schedule.
 pub fn simulate(
     stnu: &Stnu,
     form: &Dispatchable,
@@ -414,87 +412,57 @@ pub fn simulate(
     rng: &mut impl Rng,
 ) -> Simulation {
     let n = form.len();
-    let mut dispatcher = Dispatcher::new(form);
-    let mut fire: Vec<Option<i64>> = vec![None; n];
-    let mut window: Vec<Option<(i64, i64)>> = vec![None; n];
-    let mut violations = Vec::new();
-    let mut now = 0i64;
-    for _round in 0..100 * (n + 1) * (n + 1) {
-        for c in 0..n {
-            if fire[c] == Some(now) {
-                fire[c] = None;
-                if let Err(e) = dispatcher.observe(TimePointId(c as u32), now) {
-                    violations.push(e.to_string());
-                }
-            }
-        }
-        let decision = match dispatcher.decide(now) {
-            Ok(d) => d,
-            Err(e) => {
-                violations.push(e.to_string());
-                break;
-            }
-        };
-        let executed_now = matches!(decision, Decision::Execute(_));
-        // Nature answers every activation that has just been executed or observed.
-        for c in 0..n {
-            let Some((a, lo, hi)) = form.contingent(TimePointId(c as u32)) else {
-                continue;
-            };
-            let Some(ta) = dispatcher.schedule()[a.index()] else {
-                continue;
-            };
-            if window[c].is_none() && dispatcher.schedule()[c].is_none() {
-                let (lo, hi) = (ta + lo, ta + hi);
-                window[c] = Some((lo, hi));
-                fire[c] = Some(match nature {
-                    NatureStrategy::Uniform => rng.gen_range(lo..=hi),
-                    NatureStrategy::Extremes => {
-                        if rng.gen_bool(0.5) {
-                            lo
-                        } else {
-                            hi
-                        }
-                    }
-                    NatureStrategy::Earliest => lo,
-                    NatureStrategy::Latest | NatureStrategy::Reactive => hi,
-                });
-            }
-            if nature == NatureStrategy::Reactive && executed_now {
-                if let (Some((lo, hi)), Some(f)) = (window[c], fire[c]) {
-                    if lo <= now + 1 && now + 1 <= hi && now + 1 < f {
-                        fire[c] = Some(now + 1);
-                    }
-                }
-            }
-        }
-        let next = match decision {
-            Decision::Done => break,
-            // Stay on this tick: nature may answer, then the dispatcher says what is next.
-            Decision::Execute(_) => continue,
-            Decision::WaitUntil(t) => t,
-        };
-        let next_fire = fire.iter().flatten().min().copied();
-        now = match (next, next_fire) {
-            (Some(a), Some(b)) => a.min(b),
-            (Some(a), None) | (None, Some(a)) => a,
-            (None, None) => {
-                violations.push(format!("stuck at tick {now}: nothing can happen"));
-                break;
-            }
-        };
-    }
-    let schedule: Vec<Option<i64>> = (0..stnu.len())
-        .map(|v| {
-            dispatcher.schedule()[v].map(|t| t - form.observation_delay(TimePointId(v as u32)))
-        })
+    let contingents: Vec<_> = (0..n)
+        .map(|c| TimePointId(c as u32))
+        .filter_map(|c| form.contingent(c).map(|(a, lo, hi)| (c, a, lo, hi)))
         .collect();
-    if violations.is_empty() {
-        violations = violated(stnu, form.ticks_per_unit(), &schedule);
+    let mut run = Run {
+        dispatcher: Dispatcher::new(form),
+        points: stnu.len(),
+    };
+    let mut sim = play(
+        &mut run,
+        &contingents,
+        |_| nature,
+        100 * (n + 1) * (n + 1),
+        rng,
+    );
+    if sim.violations.is_empty() {
+        sim.violations = violated(stnu, form.ticks_per_unit(), &sim.schedule);
     }
-    Simulation {
-        schedule,
-        violations,
+    sim
+}
+
+/// The dispatcher as [`play`] drives it, reporting the points of the original network.
+struct Run<'a> {
+    dispatcher: Dispatcher<'a>,
+    points: usize,
+}
+
+impl Executor for Run<'_> {
+    fn observe(&mut self, c: TimePointId, tick: i64) -> Result<(), String> {
+        self.dispatcher.observe(c, tick).map_err(|e| e.to_string())
+    }
+
+    fn decide(&mut self, now: i64) -> Result<Move, String> {
+        match self.dispatcher.decide(now) {
+            Ok(Decision::Execute(_)) => Ok(Move::Acted),
+            Ok(Decision::WaitUntil(t)) => Ok(Move::Wait(t)),
+            Ok(Decision::Done) => Ok(Move::Done),
+            Err(e) => Err(e.to_string()),
+        }
+    }
+
+    fn schedule(&self) -> &[Option<i64>] {
+        self.dispatcher.schedule()
+    }
+
+    fn observation_delay(&self, x: TimePointId) -> i64 {
+        self.dispatcher.form.observation_delay(x)
+    }
+
+    fn points(&self) -> usize {
+        self.points
     }
 }
 

@@ -37,6 +37,7 @@ mod dispatch;
 mod graph;
 mod graphml;
 mod morris;
+pub mod play;
 pub mod random;
 mod rul;
 mod stn;
