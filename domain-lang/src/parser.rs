@@ -1,6 +1,7 @@
 //! Recursive-descent parser for DDL.3 / PDL that never fails.
 //!
-//! [`parse`] always returns a tree and a list of diagnostics. On a syntax error it reports
+//! [`parse`] always returns a tree and a list of diagnostics (a [`Parse`] that borrows the
+//! text: keep the text alive as long as the tree). On a syntax error it reports
 //! what was expected and what was found, skips to a synchronization point (`;`, a closing
 //! `}`, or a keyword that starts an item or rule) and continues, so one run reports every
 //! error of a file. A construct that could not be completed is left out of the tree.
