@@ -310,6 +310,17 @@ pub struct SearchStats {
     pub dc_failures: u64,
 }
 
+impl From<&search::Stats> for SearchStats {
+    fn from(s: &search::Stats) -> Self {
+        SearchStats {
+            nodes: s.nodes,
+            backtracks: s.backtracks,
+            dc_checks: s.dc_checks,
+            dc_failures: s.dc_failures,
+        }
+    }
+}
+
 /// What planning found.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "snake_case")]
@@ -339,6 +350,21 @@ pub struct PlanRecord {
     pub time_points: usize,
     /// The plan (planner/PLAN_FORMAT.md).
     pub plan: Option<Plan>,
+}
+
+impl PlanRecord {
+    /// The record of a search that ended without a plan (`status`), and why.
+    fn without_plan(status: PlanStatus, reason: &str, stats: &search::Stats) -> Self {
+        PlanRecord {
+            status,
+            reason: Some(reason.into()),
+            planner_dc: None,
+            stats: SearchStats::from(stats),
+            tokens: 0,
+            time_points: 0,
+            plan: None,
+        }
+    }
 }
 
 /// The independent validator's verdict.
@@ -882,12 +908,6 @@ fn plan_stage(run: &mut Run<'_>, domain: &Domain, problem: &Problem) -> Option<P
             return None;
         }
     };
-    let to_stats = |s: &search::Stats| SearchStats {
-        nodes: s.nodes,
-        backtracks: s.backtracks,
-        dc_checks: s.dc_checks,
-        dc_failures: s.dc_failures,
-    };
     let (record, status, summary, plan) = match outcome {
         Outcome::Found { plan, dc, stats } => {
             let tokens = plan.tokens().count();
@@ -907,7 +927,7 @@ fn plan_stage(run: &mut Run<'_>, domain: &Domain, problem: &Problem) -> Option<P
                 status: PlanStatus::Found,
                 reason: None,
                 planner_dc: Some(dc),
-                stats: to_stats(&stats),
+                stats: SearchStats::from(&stats),
                 tokens,
                 time_points: plan.network.time_points.len(),
                 plan: Some((*plan).clone()),
@@ -929,15 +949,7 @@ fn plan_stage(run: &mut Run<'_>, domain: &Domain, problem: &Problem) -> Option<P
                 "no plan: search space exhausted ({} nodes): {why}",
                 stats.nodes
             );
-            let record = PlanRecord {
-                status: PlanStatus::NoPlan,
-                reason: Some(why.into()),
-                planner_dc: None,
-                stats: to_stats(&stats),
-                tokens: 0,
-                time_points: 0,
-                plan: None,
-            };
+            let record = PlanRecord::without_plan(PlanStatus::NoPlan, why, &stats);
             (record, StageStatus::Negative, summary, None)
         }
         Outcome::Limit { which, stats } => {
@@ -945,15 +957,7 @@ fn plan_stage(run: &mut Run<'_>, domain: &Domain, problem: &Problem) -> Option<P
                 "no plan found within limits ({which} after {} nodes)",
                 stats.nodes
             );
-            let record = PlanRecord {
-                status: PlanStatus::Limit,
-                reason: Some(which.into()),
-                planner_dc: None,
-                stats: to_stats(&stats),
-                tokens: 0,
-                time_points: 0,
-                plan: None,
-            };
+            let record = PlanRecord::without_plan(PlanStatus::Limit, which, &stats);
             (record, StageStatus::Limit, summary, None)
         }
     };
