@@ -27,7 +27,7 @@ pub struct EnvOption {
     pub delays: Vec<i128>,
 }
 
-/// The environment's choice at one step: `None` to let the controller's plan happen.
+/// The environment's choice at one step: `None` to let the controller's intent happen.
 pub trait Environment {
     /// `deadline` is the controller's planned delay (`None`: it waits forever); `forced` says
     /// time cannot pass beyond the deadline and the controller does not move, so some option
@@ -308,8 +308,8 @@ pub fn play(
         let mut zones = strategy.rule_zones(&c.state);
         zones.extend(step.guards.iter());
         let (pts, inv_end) = instants(&mut c, &zones, &step);
-        // The controller's plan: the first instant with a move, the goal, or the boundary.
-        let mut plan: Option<(i128, Option<Transition>)> = None;
+        // The controller's intent: the first instant with a move, the goal, or the boundary.
+        let mut intent: Option<(i128, Option<Transition>)> = None;
         let mut goal_at = None;
         let mut reachable = Vec::new();
         for &d in &pts {
@@ -325,7 +325,7 @@ pub fn play(
             }
             if !keep {
                 reachable.push(d);
-                plan = Some((d, None));
+                intent = Some((d, None));
                 break;
             }
             reachable.push(d);
@@ -346,14 +346,14 @@ pub fn play(
                     break;
                 }
                 Some(Decision::Take { transition, .. }) => {
-                    plan = Some((d, Some(transition.clone())));
+                    intent = Some((d, Some(transition.clone())));
                     break;
                 }
                 Some(Decision::Wait) => {}
             }
         }
-        let deadline = goal_at.or(plan.as_ref().map(|p| p.0)).or(inv_end);
-        let forced = goal_at.is_none() && plan.is_none() && inv_end.is_some();
+        let deadline = goal_at.or(intent.as_ref().map(|p| p.0)).or(inv_end);
+        let forced = goal_at.is_none() && intent.is_none() && inv_end.is_some();
         // The environment's options up to the deadline (inclusive: it has the precedence).
         let mut options = Vec::new();
         let mut succ = Vec::new();
@@ -415,7 +415,7 @@ pub fn play(
                     .map(|i| (o, i))
             });
         }
-        let (d, next, who) = match (choice, &plan, goal_at) {
+        let (d, next, who) = match (choice, &intent, goal_at) {
             (Some((o, i)), _, _) if o < options.len() && i < options[o].delays.len() => (
                 options[o].delays[i],
                 succ[o][i].clone(),
