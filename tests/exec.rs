@@ -639,9 +639,9 @@ mod executive_properties {
             let done = loop {
                 prop_assert!(i < 10_000, "no progress");
                 i += 1;
-                for p in 0..n {
-                    if fire[p] == Some(now) {
-                        fire[p] = None;
+                for (p, at) in fire.iter_mut().enumerate() {
+                    if *at == Some(now) {
+                        *at = None;
                         e.observe_tick(planner::temporal::TimePointId(p as u32), now).unwrap();
                     }
                 }
