@@ -1,0 +1,417 @@
+//! Differential tests of the DC verdicts on plan-shaped inputs (issue #19): the native
+//! checkers (`planner::temporal`, Morris and RUL⁻), the timed game (`keen::vv`), and a third,
+//! independent oracle, the brute-force discretised game of `tests/support/brute.rs`; and, for
+//! whole plans, the planner, the validator and the controllers' simulated executions.
+//!
+//! Inputs come from [`plangen::Spec`], a proptest value (so a disagreement shrinks to a
+//! minimal case, printed with its network or DDL text): contingent links, shared timelines,
+//! rigid links, zero-duration values, observations and synchronisations.
+//!
+//! Case counts: `KEEN_DIFF_CASES` (default: what `cargo test --release` runs in about a
+//! minute on two cores) sets the number of specs of each sweep, for a scheduled long run.
+
+#[path = "support/brute.rs"]
+mod brute;
+#[path = "support/plangen.rs"]
+mod plangen;
+
+use std::cell::RefCell;
+use std::time::Instant;
+
+use brute::{BruteError, Cont, Net, Req};
+use keen::exec::{simulate, Controller, Nature};
+use keen::vv::{compare_stnu, validate_plan, Semantics};
+use planner::search::{plan, Options, Outcome};
+use planner::temporal::{self, is_dc, Algorithm, NatureStrategy, Stnu, TimePointId};
+use proptest::test_runner::{Config, RngAlgorithm, TestCaseError, TestError, TestRng, TestRunner};
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+use tga::game::{SolveOptions, Verdict};
+
+/// States the oracle may explore per network before giving up (counted, never a verdict).
+const BRUTE_BUDGET: usize = 300_000;
+
+fn game_opts() -> SolveOptions {
+    SolveOptions {
+        max_states: 200_000,
+        timeout: None,
+    }
+}
+
+/// The number of cases of a sweep: `KEEN_DIFF_CASES` when set, else `default`.
+fn cases(default: u32) -> u32 {
+    match std::env::var("KEEN_DIFF_CASES") {
+        Ok(v) => v
+            .parse()
+            .unwrap_or_else(|_| panic!("KEEN_DIFF_CASES={v} is not a count")),
+        Err(_) => default,
+    }
+}
+
+fn brute_sem(s: Semantics) -> brute::Semantics {
+    match s {
+        Semantics::Standard => brute::Semantics::Standard,
+        Semantics::InstantaneousReaction => brute::Semantics::InstantaneousReaction,
+    }
+}
+
+/// The oracle's view of an STNU: only its links, by index.
+fn net_of_stnu(s: &Stnu) -> Net {
+    Net {
+        points: s.len(),
+        requirements: s
+            .requirements()
+            .iter()
+            .map(|r| Req {
+                from: r.from.index(),
+                to: r.to.index(),
+                lower: r.lower,
+                upper: r.upper,
+            })
+            .collect(),
+        contingents: s
+            .contingents()
+            .iter()
+            .map(|c| Cont {
+                activation: c.activation.index(),
+                contingent: c.contingent.index(),
+                lower: c.lower,
+                upper: c.upper,
+            })
+            .collect(),
+    }
+}
+
+fn stnu_of_net(net: &Net, names: &[String]) -> Stnu {
+    let mut s = Stnu::new();
+    let ids: Vec<TimePointId> = names
+        .iter()
+        .map(|n| s.add_time_point(n.clone()).expect("distinct names"))
+        .collect();
+    for r in &net.requirements {
+        s.add_requirement(ids[r.from], ids[r.to], r.lower, r.upper)
+            .expect("well-formed requirement");
+    }
+    for c in &net.contingents {
+        s.add_contingent(ids[c.activation], ids[c.contingent], c.lower, c.upper)
+            .expect("well-formed contingent link");
+    }
+    s
+}
+
+/// What a sweep saw.
+#[derive(Debug, Default)]
+struct Tally {
+    cases: usize,
+    /// Verdicts compared, per semantics [standard, instantaneous].
+    compared: [usize; 2],
+    dc: [usize; 2],
+    brute: [usize; 2],
+    brute_over_budget: usize,
+    game_unknown: usize,
+    ir_skipped_zero_lower: usize,
+    with_contingent: usize,
+    plans: usize,
+    no_plan: usize,
+    simulations: usize,
+}
+
+/// Every route's verdict on `stnu` in both semantics; `Err` describes a disagreement. When
+/// DC in the standard semantics, the dispatcher also runs against four natures.
+fn judge_stnu(stnu: &Stnu, tally: &mut Tally, seed: u64) -> Result<(), String> {
+    let zero_lower = stnu.contingents().iter().any(|c| c.lower == 0);
+    let net = net_of_stnu(stnu);
+    tally.with_contingent += usize::from(!stnu.contingents().is_empty());
+    for (i, sem) in [Semantics::Standard, Semantics::InstantaneousReaction]
+        .into_iter()
+        .enumerate()
+    {
+        if zero_lower && sem == Semantics::InstantaneousReaction {
+            tally.ir_skipped_zero_lower += 1;
+            continue;
+        }
+        let morris = is_dc(stnu, Algorithm::Morris, sem).map_err(|e| e.to_string())?;
+        let rul = is_dc(stnu, Algorithm::Rul, sem).map_err(|e| e.to_string())?;
+        if morris != rul {
+            return Err(format!("{sem:?}: Morris says {morris}, RUL⁻ {rul}"));
+        }
+        let game = compare_stnu(stnu, sem, &game_opts()).map_err(|e| e.to_string())?;
+        tally.compared[i] += 1;
+        tally.dc[i] += usize::from(rul);
+        match game.game {
+            Verdict::Unknown => tally.game_unknown += 1,
+            g if !game.agree() => return Err(format!("{sem:?}: native DC {rul}, game {g:?}")),
+            _ => {}
+        }
+        match brute::decide(&net, brute_sem(sem), BRUTE_BUDGET) {
+            Ok(b) if b != rul => {
+                return Err(format!(
+                    "{sem:?}: native DC {rul}, game {:?}, brute force {b}",
+                    game.game
+                ))
+            }
+            Ok(_) => tally.brute[i] += 1,
+            Err(BruteError::Budget(_) | BruteError::TooLarge(_)) => tally.brute_over_budget += 1,
+            Err(e) => return Err(format!("brute force refused the network: {e:?}")),
+        }
+        if rul && sem == Semantics::Standard {
+            run_dispatcher(stnu, seed)?;
+            tally.simulations += 4;
+        }
+    }
+    Ok(())
+}
+
+fn run_dispatcher(stnu: &Stnu, seed: u64) -> Result<(), String> {
+    let form = match temporal::dispatchable(stnu).map_err(|e| e.to_string())? {
+        Ok(f) => f,
+        Err(c) => return Err(format!("DC, yet dispatchable() finds a conflict {c:?}")),
+    };
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    for nature in [
+        NatureStrategy::Uniform,
+        NatureStrategy::Extremes,
+        NatureStrategy::Earliest,
+        NatureStrategy::Reactive,
+    ] {
+        let run = temporal::simulate(stnu, &form, nature, &mut rng);
+        if !run.violations.is_empty() {
+            return Err(format!(
+                "DC, yet the dispatcher breaks the network against {nature:?}: {:?} (schedule {:?})",
+                run.violations, run.schedule
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// Runs `check` on `count` specs (deterministic ChaCha runner, shrinking on failure) and
+/// fails with the minimal failing spec.
+fn sweep(
+    name: &str,
+    count: u32,
+    check: impl Fn(&plangen::Spec, &mut Tally, u64) -> Result<(), String>,
+) -> Tally {
+    let t0 = Instant::now();
+    let tally = RefCell::new(Tally::default());
+    let mut runner = TestRunner::new_with_rng(
+        Config {
+            cases: count,
+            failure_persistence: None,
+            max_shrink_iters: 2000,
+            ..Config::default()
+        },
+        TestRng::deterministic_rng(RngAlgorithm::ChaCha),
+    );
+    let result = runner.run(&plangen::spec(), |spec| {
+        let mut t = tally.borrow_mut();
+        t.cases += 1;
+        let seed = t.cases as u64;
+        check(&spec, &mut t, seed).map_err(TestCaseError::fail)
+    });
+    let tally = tally.into_inner();
+    eprintln!("{name}: {tally:?} in {:.1} s", t0.elapsed().as_secs_f64());
+    if let Err(e) = result {
+        match e {
+            TestError::Fail(why, spec) => {
+                let (net, names) = spec.net();
+                let (d, p) = spec.ddl();
+                panic!(
+                    "{name}: disagreement (shrunk): {why}\n{spec:?}\n--- STNU ---\n{}--- DDL ---\n{d}{p}",
+                    temporal::write_text(&stnu_of_net(&net, &names))
+                );
+            }
+            TestError::Abort(why) => panic!("{name}: aborted: {why}"),
+        }
+    }
+    tally
+}
+
+/// Plan-shaped STNUs straight from the spec: native (both algorithms) = game = brute force,
+/// both semantics; the dispatcher of every DC one runs clean.
+#[test]
+fn plan_shaped_stnus_agree_with_the_brute_force_oracle() {
+    let tally = sweep("plan-shaped STNUs", cases(1500), |spec, tally, seed| {
+        let (net, names) = spec.net();
+        judge_stnu(&stnu_of_net(&net, &names), tally, seed)
+    });
+    // The sweep proves something only if it met both verdicts, uncertainty, and decided
+    // most networks by the oracle too.
+    assert!(tally.with_contingent * 10 >= tally.cases * 8, "{tally:?}");
+    assert!(tally.dc[0] * 10 >= tally.compared[0], "{tally:?}");
+    assert!(tally.dc[0] * 10 <= tally.compared[0] * 9, "{tally:?}");
+    assert!(tally.brute[0] * 10 >= tally.compared[0] * 8, "{tally:?}");
+}
+
+/// `to − from ∈ [lower, upper]`.
+fn req(from: usize, to: usize, lower: Option<i64>, upper: Option<i64>) -> Req {
+    Req {
+        from,
+        to,
+        lower,
+        upper,
+    }
+}
+
+fn cont(activation: usize, contingent: usize, lower: i64, upper: i64) -> Cont {
+    Cont {
+        activation,
+        contingent,
+        lower,
+        upper,
+    }
+}
+
+fn brute_both(net: &Net) -> (Result<bool, BruteError>, Result<bool, BruteError>) {
+    (
+        brute::decide(net, brute::Semantics::Standard, BRUTE_BUDGET),
+        brute::decide(net, brute::Semantics::InstantaneousReaction, BRUTE_BUDGET),
+    )
+}
+
+/// Hand-solved cases, each with the reason of its verdict. Points: 0 = A (activation),
+/// 1 = C (contingent), 2 = X (controllable), 3 = B, 4 = D.
+#[test]
+fn brute_hand_solved_cases() {
+    let net = |requirements: Vec<Req>, contingents: Vec<Cont>, points: usize| Net {
+        points,
+        requirements,
+        contingents,
+    };
+    // X exactly at C: only an instantaneous reaction can do it
+    // (tests/vv_stnu.rs::semantics_differ_on_reaction_at_the_same_instant).
+    let same_instant = net(
+        vec![req(1, 2, Some(0), Some(0))],
+        vec![cont(0, 1, 1, 10)],
+        3,
+    );
+    assert_eq!(brute_both(&same_instant), (Ok(false), Ok(true)));
+    // X within [0, 1] after C: wait for C, react (one tick later is within the window).
+    let window = net(
+        vec![req(1, 2, Some(0), Some(1))],
+        vec![cont(0, 1, 1, 10)],
+        3,
+    );
+    assert_eq!(brute_both(&window), (Ok(true), Ok(true)));
+    // X at most 3 before C and not after it: an instantaneous controller waits for C; a
+    // standard one must guess C within 3 of a 9-wide window.
+    let guess = net(
+        vec![req(2, 1, Some(0), Some(3))],
+        vec![cont(0, 1, 2, 10)],
+        3,
+    );
+    assert_eq!(brute_both(&guess), (Ok(false), Ok(true)));
+    // The same with a window as narrow as the slack: X at A + 7 covers every C in [7, 10].
+    let narrow = net(
+        vec![req(2, 1, Some(0), Some(3)), req(0, 2, Some(0), None)],
+        vec![cont(0, 1, 7, 10)],
+        3,
+    );
+    assert_eq!(brute_both(&narrow), (Ok(true), Ok(true)));
+    // X fixed at A + 5 and before C, but C may end at A + 1: nobody can.
+    let early = net(
+        vec![req(0, 2, Some(5), Some(5)), req(2, 1, Some(0), None)],
+        vec![cont(0, 1, 1, 10)],
+        3,
+    );
+    assert_eq!(brute_both(&early), (Ok(false), Ok(false)));
+    // A rigid link is a requirement: X exactly at C is possible in both semantics (the
+    // controller knows when C happens), the shape of defect 3 (`<u> U() [5, 5]`).
+    let rigid = net(vec![req(1, 2, Some(0), Some(0))], vec![cont(0, 1, 5, 5)], 3);
+    assert_eq!(brute_both(&rigid), (Ok(true), Ok(true)));
+    // Defect 3 of issue #19 as a network: Z = 0, U ends at C = Z + 5 (rigid), the zero-long
+    // Z() token ends at X ∈ [C, C] with X at 5 from the origin, W() after it.
+    let defect3 = net(
+        vec![
+            req(1, 2, Some(0), None),
+            req(0, 2, Some(5), Some(5)),
+            req(2, 3, Some(1), None),
+            req(0, 3, Some(0), Some(20)),
+        ],
+        vec![cont(0, 1, 5, 5)],
+        4,
+    );
+    assert_eq!(brute_both(&defect3), (Ok(true), Ok(true)));
+    // A zero-long uncertain duration: C may end at A itself; react one tick later.
+    let zero = net(vec![req(1, 2, Some(0), Some(1))], vec![cont(0, 1, 0, 3)], 3);
+    assert_eq!(
+        brute::decide(&zero, brute::Semantics::Standard, BRUTE_BUDGET),
+        Ok(true)
+    );
+    let zero_exact = net(vec![req(1, 2, Some(0), Some(0))], vec![cont(0, 1, 0, 3)], 3);
+    assert_eq!(
+        brute::decide(&zero_exact, brute::Semantics::Standard, BRUTE_BUDGET),
+        Ok(false)
+    );
+    assert!(matches!(
+        brute::decide(&zero, brute::Semantics::InstantaneousReaction, BRUTE_BUDGET),
+        Err(BruteError::Malformed(_))
+    ));
+    // A chain: C ends within [1, 2] of A, D within [0, 1] of C; X must be 1 to 2 after D.
+    // Reacting to D (one tick late, or at once) meets it.
+    let chain = net(
+        vec![req(4, 2, Some(1), Some(2))],
+        vec![cont(0, 1, 1, 2), cont(1, 4, 1, 1)],
+        5,
+    );
+    assert_eq!(brute_both(&chain), (Ok(true), Ok(true)));
+    // Two uncertain ends that X must both follow within 1: the later one is unknown until it
+    // happens and the earlier one may be 3 before it: X cannot be within 1 of both.
+    let two = net(
+        vec![req(1, 2, Some(0), Some(1)), req(3, 2, Some(0), Some(1))],
+        vec![cont(0, 1, 1, 4), cont(0, 3, 1, 4)],
+        4,
+    );
+    assert_eq!(brute_both(&two), (Ok(false), Ok(false)));
+    // The waiting strategy: X at least 2 after A, and at most 1 after C unless C has not
+    // happened by A + 4 (X − C ≤ 1 with C ∈ [1, 6] and X − A ∈ [2, 7]): wait for C or for
+    // A + 2, whichever is later… C ≤ 1 before X: X = max(A + 2, C + reaction).
+    let wait = net(
+        vec![req(1, 2, Some(0), Some(1)), req(0, 2, Some(2), Some(7))],
+        vec![cont(0, 1, 1, 6)],
+        3,
+    );
+    assert_eq!(brute_both(&wait), (Ok(true), Ok(true)));
+}
+
+/// The oracle's grid: its verdict at `2K + 1` ticks per unit is the verdict at finer grids,
+/// on random small STNUs (both semantics).
+#[test]
+fn brute_grid_is_stable() {
+    use planner::temporal::random::random_stnu;
+    use rand::Rng;
+    let mut rng = ChaCha8Rng::seed_from_u64(19);
+    let (mut compared, mut dc) = (0, 0);
+    for i in 0..cases(300) {
+        let n = rng.gen_range(3..=5);
+        let k = rng.gen_range(1..=2);
+        let m = rng.gen_range(1..=4);
+        let stnu = random_stnu(&mut rng, n, k, m, 4);
+        let net = net_of_stnu(&stnu);
+        let zero_lower = net.contingents.iter().any(|c| c.lower == 0);
+        let grid = brute::ticks_per_unit(&net);
+        for sem in [
+            brute::Semantics::Standard,
+            brute::Semantics::InstantaneousReaction,
+        ] {
+            if zero_lower && sem == brute::Semantics::InstantaneousReaction {
+                continue;
+            }
+            let coarse = brute::decide_at(&net, sem, grid, BRUTE_BUDGET);
+            let fine = brute::decide_at(&net, sem, 2 * grid + 1, BRUTE_BUDGET);
+            if let (Ok(c), Ok(f)) = (&coarse, &fine) {
+                assert_eq!(
+                    c,
+                    f,
+                    "#{i} {sem:?}: {c} at {grid} ticks per unit, {f} at {}\n{}",
+                    2 * grid + 1,
+                    temporal::write_text(&stnu)
+                );
+                compared += 1;
+                dc += usize::from(*c);
+            }
+        }
+    }
+    eprintln!("grid stability: {compared} verdicts compared, {dc} DC");
+    assert!(compared >= 300, "{compared}");
+}

@@ -1,0 +1,417 @@
+//! Plan-shaped generators for the differential tests: one small value, a [`Spec`], read two
+//! ways: as a plan-shaped STNU ([`Spec::net`]) and as a DDL domain and problem
+//! ([`Spec::ddl`]) for the planner.
+//!
+//! What the older generator (`planner::temporal::random::plan_stnu`) never drew, a spec has:
+//! uncertain durations, several tokens in sequence on one timeline (shared timelines), rigid
+//! uncertain durations (`l = u`), zero-duration values (`[0, x]`), observations (an external
+//! timeline whose token ends nature fixes within windows, each observation's duration bounded
+//! too), and synchronisations between timelines. The spec is a proptest value, so a failing
+//! case shrinks to a minimal one.
+
+use proptest::prelude::*;
+
+use super::brute::{Cont, Net, Req};
+
+/// Most uncertain durations in one spec (the brute-force oracle's grid grows with them).
+pub const MAX_CONTINGENT: usize = 4;
+
+/// One token of a planned timeline: duration `[lower, lower + width]` (`None`: `+INF`).
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Tok {
+    /// Least duration.
+    pub lower: i64,
+    /// Width of the duration interval; `None` is unbounded (controllable tokens only).
+    pub width: Option<i64>,
+    /// Nature ends it (`<u>`).
+    pub uncontrollable: bool,
+}
+
+/// One observation: nature ends it `[lower, lower + width]` after the previous one ends
+/// (the first after the origin).
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Obs {
+    /// Least duration.
+    pub lower: i64,
+    /// Width.
+    pub width: i64,
+}
+
+/// A token end: lane `lane` (index `lanes.len()` is the observations), token `index`
+/// (taken modulo the lane's length).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct End {
+    /// Lane.
+    pub lane: usize,
+    /// Token.
+    pub index: usize,
+}
+
+/// A synchronisation: `to.end − from.end ∈ [lower, upper]`.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Sync {
+    /// Reference end.
+    pub from: End,
+    /// Constrained end.
+    pub to: End,
+    /// Lower bound.
+    pub lower: i64,
+    /// Upper bound (`None`: `+INF`).
+    pub upper: Option<i64>,
+}
+
+/// A goal window: the end of the last token of `lane` lies within `[at, at + width]` of
+/// the origin.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Goal {
+    /// Lane.
+    pub lane: usize,
+    /// Earliest.
+    pub at: i64,
+    /// Width.
+    pub width: i64,
+}
+
+/// A small plan-shaped problem.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Spec {
+    /// Horizon: every point within `[0, horizon]` of the origin.
+    pub horizon: i64,
+    /// Planned timelines, tokens in sequence (the first from the origin).
+    pub lanes: Vec<Vec<Tok>>,
+    /// Observations on one external timeline.
+    pub observations: Vec<Obs>,
+    /// Synchronisations.
+    pub syncs: Vec<Sync>,
+    /// Goal windows.
+    pub goals: Vec<Goal>,
+}
+
+fn tok() -> impl Strategy<Value = Tok> {
+    (
+        prop_oneof![2 => Just(0i64), 3 => 1i64..=4],
+        prop_oneof![1 => Just(Some(0i64)), 3 => (1i64..=4).prop_map(Some), 1 => Just(None)],
+        prop::bool::weighted(0.5),
+    )
+        .prop_map(|(lower, width, u)| Tok {
+            lower,
+            width: if u { Some(width.unwrap_or(3)) } else { width },
+            uncontrollable: u,
+        })
+}
+
+fn end(lanes: usize) -> impl Strategy<Value = End> {
+    (0..=lanes, 0usize..3).prop_map(|(lane, index)| End { lane, index })
+}
+
+/// The proptest strategy of specs: 1 to 3 lanes of 1 to 3 tokens, up to 2 observations,
+/// up to 3 synchronisations and 2 goals, horizon 4 to 12.
+pub fn spec() -> impl Strategy<Value = Spec> {
+    (1usize..=3).prop_flat_map(|lanes| {
+        (
+            4i64..=12,
+            prop::collection::vec(prop::collection::vec(tok(), 1..=3), lanes),
+            prop::collection::vec(
+                (1i64..=4, 0i64..=3).prop_map(|(lower, width)| Obs { lower, width }),
+                0..=2,
+            ),
+            prop::collection::vec(
+                (
+                    end(lanes),
+                    end(lanes),
+                    prop_oneof![Just(0i64), -2i64..=3],
+                    prop_oneof![Just(None), (0i64..=4).prop_map(Some)],
+                )
+                    .prop_map(|(from, to, lower, up)| Sync {
+                        from,
+                        to,
+                        lower,
+                        upper: up.map(|w| lower + w),
+                    }),
+                0..=3,
+            ),
+            prop::collection::vec(
+                (0..lanes, 0i64..=8, 0i64..=4).prop_map(|(lane, at, width)| Goal {
+                    lane,
+                    at,
+                    width,
+                }),
+                0..=2,
+            ),
+        )
+            .prop_map(|(horizon, lanes, observations, syncs, goals)| {
+                let mut s = Spec {
+                    horizon,
+                    lanes,
+                    observations,
+                    syncs,
+                    goals,
+                };
+                s.limit_contingents();
+                s
+            })
+    })
+}
+
+impl Spec {
+    /// Keeps at most [`MAX_CONTINGENT`] uncertain durations (observations first, then
+    /// tokens in order); the others become controllable.
+    fn limit_contingents(&mut self) {
+        self.observations.truncate(MAX_CONTINGENT);
+        let mut left = MAX_CONTINGENT - self.observations.len();
+        for t in self.lanes.iter_mut().flatten() {
+            if t.uncontrollable {
+                if left == 0 {
+                    t.uncontrollable = false;
+                } else {
+                    left -= 1;
+                }
+            }
+        }
+    }
+
+    /// The end point of `e` in [`Spec::net`]'s numbering, if that lane has tokens.
+    fn point(&self, e: End, ends: &[Vec<usize>]) -> Option<usize> {
+        let lane = ends.get(e.lane)?;
+        (!lane.is_empty()).then(|| lane[e.index % lane.len()])
+    }
+
+    /// The plan-shaped STNU, with point names: `Z` (the origin, where every lane's first
+    /// token starts), `L<i>.<j>` the end of token `j` of lane `i`, `O<k>` the end of
+    /// observation `k`.
+    pub fn net(&self) -> (Net, Vec<String>) {
+        let mut names = vec!["Z".to_string()];
+        let mut net = Net {
+            points: 1,
+            ..Net::default()
+        };
+        let add = |names: &mut Vec<String>, net: &mut Net, name: String| {
+            names.push(name);
+            net.points += 1;
+            net.points - 1
+        };
+        let mut ends: Vec<Vec<usize>> = Vec::new();
+        for (i, lane) in self.lanes.iter().enumerate() {
+            let mut prev = 0;
+            let mut lane_ends = Vec::new();
+            for (j, t) in lane.iter().enumerate() {
+                let e = add(&mut names, &mut net, format!("L{i}.{j}"));
+                let upper = t.width.map(|w| t.lower + w);
+                match (t.uncontrollable, upper) {
+                    (true, Some(u)) => net.contingents.push(Cont {
+                        activation: prev,
+                        contingent: e,
+                        lower: t.lower,
+                        upper: u,
+                    }),
+                    _ => net.requirements.push(Req {
+                        from: prev,
+                        to: e,
+                        lower: Some(t.lower),
+                        upper,
+                    }),
+                }
+                prev = e;
+                lane_ends.push(e);
+            }
+            ends.push(lane_ends);
+        }
+        let mut prev = 0;
+        let mut obs = Vec::new();
+        for (k, o) in self.observations.iter().enumerate() {
+            let e = add(&mut names, &mut net, format!("O{k}"));
+            net.contingents.push(Cont {
+                activation: prev,
+                contingent: e,
+                lower: o.lower,
+                upper: o.lower + o.width,
+            });
+            prev = e;
+            obs.push(e);
+        }
+        ends.push(obs);
+        for p in 1..net.points {
+            net.requirements.push(Req {
+                from: 0,
+                to: p,
+                lower: Some(0),
+                upper: Some(self.horizon),
+            });
+        }
+        for s in &self.syncs {
+            let (Some(a), Some(b)) = (self.point(s.from, &ends), self.point(s.to, &ends)) else {
+                continue;
+            };
+            if a != b {
+                net.requirements.push(Req {
+                    from: a,
+                    to: b,
+                    lower: Some(s.lower),
+                    upper: s.upper,
+                });
+            }
+        }
+        for g in &self.goals {
+            if let Some(&e) = ends.get(g.lane).and_then(|l| l.last()) {
+                net.requirements.push(Req {
+                    from: 0,
+                    to: e,
+                    lower: Some(g.at),
+                    upper: Some(g.at + g.width),
+                });
+            }
+        }
+        (net, names)
+    }
+
+    /// The spec as a DDL domain and problem for the planner.
+    ///
+    /// Lane `i` is component `L<i>` with values `V0 … V<m−1>` (its tokens, each `MEETS` the
+    /// next) and `Rest` (`[0, +INF]`, after the last and before the first, so that the
+    /// planner can close the timeline at the horizon); the fact is `V0` at the origin and the
+    /// goal `V<m−1>` (within the goal window of the lane, if any). A synchronisation becomes
+    /// `END-END [l, u]` from its reference token's value to its constrained one (an
+    /// observation's value with `<?>`: nature's tokens are never planned). Observations are
+    /// facts of the external component `Ext`, end windows cumulated from their durations,
+    /// the last one ending at the horizon.
+    pub fn ddl(&self) -> (String, String) {
+        let h = self.horizon;
+        let mut d = format!("DOMAIN GEN {{\n\tTEMPORAL_MODULE temporal_module = [0, {h}], {h};\n");
+        let bound = |w: Option<i64>, lower: i64| match w {
+            Some(w) => format!("{}", lower + w),
+            None => "+INF".into(),
+        };
+        for (i, lane) in self.lanes.iter().enumerate() {
+            let m = lane.len();
+            let values: Vec<String> = (0..m).map(|j| format!("V{j}()")).collect();
+            d += &format!(
+                "\tCOMP_TYPE SingletonStateVariable T{i} ({}, Rest())\n\t{{\n",
+                values.join(", ")
+            );
+            for (j, t) in lane.iter().enumerate() {
+                let next = if j + 1 < m {
+                    format!("V{}", j + 1)
+                } else {
+                    "Rest".into()
+                };
+                d += &format!(
+                    "\t\tVALUE {}V{j}() [{}, {}]\n\t\tMEETS {{ {next}(); }}\n",
+                    if t.uncontrollable { "<u> " } else { "" },
+                    t.lower,
+                    bound(t.width, t.lower)
+                );
+            }
+            d += "\t\tVALUE Rest() [0, +INF]\n\t\tMEETS { V0(); }\n\t}\n";
+        }
+        let n_obs = self.observations.len();
+        if n_obs > 0 {
+            let values: Vec<String> = (0..n_obs).map(|k| format!("O{k}()")).collect();
+            d += &format!(
+                "\tCOMP_TYPE SingletonStateVariable TExt ({})\n\t{{\n",
+                values.join(", ")
+            );
+            for k in 0..n_obs {
+                d += &format!(
+                    "\t\tVALUE O{k}() [0, +INF]\n\t\tMEETS {{ O{}(); }}\n",
+                    (k + 1) % n_obs
+                );
+            }
+            d += "\t}\n";
+        }
+        for i in 0..self.lanes.len() {
+            d += &format!("\tCOMPONENT L{i} {{FLEXIBLE l(primitive)}} : T{i};\n");
+        }
+        if n_obs > 0 {
+            d += "\tCOMPONENT Ext {FLEXIBLE e(uncontrollable)} : TExt;\n";
+        }
+        // Synchronisations, grouped by the timeline and value that trigger them.
+        let mut blocks: Vec<((usize, usize), Vec<String>)> = Vec::new();
+        for s in &self.syncs {
+            if s.from.lane >= self.lanes.len() {
+                continue; // nature's tokens trigger nothing
+            }
+            let from = s.from.index % self.lanes[s.from.lane].len();
+            let (target, obs) = if s.to.lane < self.lanes.len() {
+                let j = s.to.index % self.lanes[s.to.lane].len();
+                (format!("L{}.l.V{j}()", s.to.lane), false)
+            } else if n_obs > 0 {
+                (format!("Ext.e.O{}()", s.to.index % n_obs), true)
+            } else {
+                continue;
+            };
+            if !obs && s.to.lane == s.from.lane {
+                continue; // a lane's own order is its MEETS chain
+            }
+            let key = (s.from.lane, from);
+            let pos = match blocks.iter().position(|(k, _)| *k == key) {
+                Some(p) => p,
+                None => {
+                    blocks.push((key, Vec::new()));
+                    blocks.len() - 1
+                }
+            };
+            let list = &mut blocks[pos].1;
+            let c = list.len();
+            list.push(format!(
+                "\t\t\tcd{c} {}{target};\n\t\t\tEND-END [{}, {}] cd{c};\n",
+                if obs { "<?> " } else { "" },
+                s.lower,
+                s.upper.map_or("+INF".to_string(), |u| u.to_string())
+            ));
+        }
+        blocks.sort_by_key(|(k, _)| *k);
+        let mut lane_of_block = usize::MAX;
+        for ((lane, value), body) in &blocks {
+            if *lane != lane_of_block {
+                if lane_of_block != usize::MAX {
+                    d += "\t}\n";
+                }
+                d += &format!("\tSYNCHRONIZE L{lane}.l\n\t{{\n");
+                lane_of_block = *lane;
+            }
+            d += &format!("\t\tVALUE V{value}()\n\t\t{{\n{}\t\t}}\n", body.concat());
+        }
+        if lane_of_block != usize::MAX {
+            d += "\t}\n";
+        }
+        d += "}\n";
+
+        let mut p = "PROBLEM GEN_P (DOMAIN GEN)\n{\n".to_string();
+        for (i, lane) in self.lanes.iter().enumerate() {
+            p += &format!("\tf{i} <fact> L{i}.l.V0() AT [0, 0] [0, +INF] [0, +INF];\n");
+            let m = lane.len();
+            let window = self
+                .goals
+                .iter()
+                .find(|g| g.lane == i)
+                .map_or("[0, +INF]".to_string(), |g| {
+                    format!("[{}, {}]", g.at, g.at + g.width)
+                });
+            if m > 1 {
+                p += &format!(
+                    "\tg{i} <goal> L{i}.l.V{}() AT [0, +INF] {window} [0, +INF];\n",
+                    m - 1
+                );
+            }
+        }
+        let mut lo = 0;
+        let mut hi = 0;
+        for (k, o) in self.observations.iter().enumerate() {
+            let (slo, shi) = (lo, hi);
+            // The last observation lasts to the horizon, whatever its drawn duration.
+            let (dlo, dhi) = if k + 1 == n_obs {
+                (lo, hi) = (h, h);
+                (h - shi, h - slo)
+            } else {
+                lo = (lo + o.lower).min(h);
+                hi = (hi + o.lower + o.width).min(h);
+                (o.lower, o.lower + o.width)
+            };
+            p += &format!(
+                "\to{k} <fact> Ext.e.O{k}() AT [{slo}, {shi}] [{lo}, {hi}] [{dlo}, {dhi}];\n"
+            );
+        }
+        p += "}\n";
+        (d, p)
+    }
+}
