@@ -46,10 +46,14 @@
 //! can happen meanwhile. A controller that lets `x_A` pass `u` gets stuck, which loses, so it
 //! gains nothing. No plan window is ever imposed on nature.
 //!
-//! Query: `control: A[ !Observer.Error U (Observer.OK && L_1.goal && … && L_n.goal) ]`
-//! (`Observer.OK` in the goal: a violating move that completes the plan must not count).
-//! `Error` is committed and has no exit: a play there has lost, so nothing past a violation
-//! is explored.
+//! Query: `control: A[ !Observer.Error U (Observer.OK && bad == 0 && L_1.goal && … &&
+//! L_n.goal) ]` (`bad == 0` only with StateVars). Every monitor can fire on the move that
+//! completes the plan: a `viol!` copy moves the Observer in the same move (`Observer.OK` in
+//! the goal), a StateVar sets `bad` in the same move (`bad == 0` in the goal: the Observer's
+//! `bad == 1` edge comes one move too late there), and a watch is strict (`x > w`), so it
+//! holds on an open interval of delays before any move that would complete the plan late:
+//! nature fires it first. `Error` is committed and has no exit: a play there has lost, so
+//! nothing past a violation is explored.
 //!
 //! # Reductions
 //!
@@ -228,6 +232,9 @@ pub struct StateVarSpec {
     pub controllable: Vec<bool>,
     /// Value index of each token of the lane, in order.
     pub tokens: Vec<usize>,
+    /// The first token began in the previous lane of a split timeline (module docs,
+    /// *Semantics*): its duration is a requirement of the network, not measured here.
+    pub carried: bool,
 }
 
 /// One automaton's sequence of executions.

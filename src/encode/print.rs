@@ -4,7 +4,7 @@
 use std::fmt::Write as _;
 
 use super::analysis::{self, Distances, UpperBound};
-use super::statevar::{self, Drive};
+use super::statevar::{self, Drive, Entry};
 use super::{EncodeError, EncodeOptions, GameNet, Model, ModelSize};
 
 /// A clock as read at some moment: the global clock `t` shifted by a constant (for the origin
@@ -716,9 +716,16 @@ impl<'a> Printer<'a> {
         }
         for (l, lane) in g.lanes.iter().enumerate() {
             if let Some(sv) = &lane.statevar {
+                let entry = if lane.locations[0] == "init" {
+                    Entry::Init
+                } else if sv.carried {
+                    Entry::Carried
+                } else {
+                    Entry::First
+                };
                 let drive = Drive::Plan {
                     lane: &lane.name,
-                    starts_at_init: lane.locations[0] == "init",
+                    entry,
                 };
                 let a = statevar::automaton(sv, &format!("c_{}", g.lanes[l].name), drive);
                 let _ = writeln!(out, "process SV_{}() {{\n{}}}", lane.name, a.body);
@@ -753,11 +760,13 @@ impl<'a> Printer<'a> {
         size.edges += obs.len();
         system.push("Observer".to_string());
         let _ = writeln!(out, "system {};", system.join(", "));
-        let goals: Vec<String> = g
-            .lanes
-            .iter()
-            .map(|l| format!("L_{}.goal", l.name))
-            .collect();
+        // A monitor that is a state (`bad`) rather than a synchronisation may be set by the
+        // move that completes the plan, before the Observer can follow: the goal tests it.
+        let mut goals: Vec<String> = Vec::new();
+        if has_sv {
+            goals.push("bad == 0".into());
+        }
+        goals.extend(g.lanes.iter().map(|l| format!("L_{}.goal", l.name)));
         let goal = if goals.is_empty() {
             "true".to_string()
         } else {

@@ -4,7 +4,9 @@
 //! - [`Drive::Plan`]: the automaton follows a plan lane over channels `ch_<lane>_<Value>` (and
 //!   `ch_<lane>_end`), receiving in every location so that it never blocks the plan; a
 //!   succession outside the domain's `MEETS`, or leaving a value with its clock outside the
-//!   value's duration, sets `bad = 1`.
+//!   value's duration, sets `bad = 1`. A lane that continues a split timeline ([`Entry::Carried`])
+//!   starts in a location `carried` for the token begun in the lane before it: leaving it
+//!   checks the succession only (that token's duration is a requirement of the network).
 //! - [`Drive::Domain`]: the automaton moves by itself along the domain's successions, leaving
 //!   a value only within its duration (`c >= dmin` on the edge, invariant `c <= dmax`): its
 //!   reachable locations are the values the domain alone can reach (`keen check
@@ -18,12 +20,23 @@ use super::{ident, EncodeError, StateVarSpec};
 /// How a StateVar automaton moves (module docs).
 #[derive(Clone, Copy, Debug)]
 pub(crate) enum Drive<'a> {
-    /// Follows plan lane `lane`; `starts_at_init`: the lane's first token starts after the
-    /// origin (the automaton waits in `init` for it).
-    Plan { lane: &'a str, starts_at_init: bool },
+    /// Follows plan lane `lane`, starting as `entry` says.
+    Plan { lane: &'a str, entry: Entry },
     /// Moves by itself from one of the values `starts` (chosen at time 0 from a committed
     /// `init` when there are several), its clock reset at each succession.
     Domain { starts: &'a [usize] },
+}
+
+/// Where a plan-driven StateVar starts.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum Entry {
+    /// The lane's first token starts after the origin: the automaton waits in `init` for it.
+    Init,
+    /// In the first token's value, its clock started with the token at time 0.
+    First,
+    /// In `carried`: the first token began in the previous lane of a split timeline, so its
+    /// start is not this automaton's clock reset.
+    Carried,
 }
 
 /// A generated automaton: its body (`state …; init …; trans …;`) and size.
@@ -92,6 +105,7 @@ impl StateVarSpec {
             duration,
             controllable,
             tokens: Vec::new(),
+            carried: false,
         }
     }
 
@@ -166,39 +180,50 @@ pub(crate) fn automaton(sv: &StateVarSpec, clock: &str, drive: Drive<'_>) -> Aut
                 }
             }
         }
-        Drive::Plan {
-            lane,
-            starts_at_init,
-        } => {
+        Drive::Plan { lane, entry } => {
             let chan = |v: Option<usize>| channel(lane, v.map(|v| &sv.values[v][..]));
-            locs.push("done".into());
-            let init = if starts_at_init {
-                locs.push("init".into());
-                for v in 0..k {
+            let succession = |edges: &mut Vec<String>, from: &str, u: usize, v: Option<usize>| {
+                let arrow = if sv.controllable[u] { "->" } else { "-u->" };
+                let target = v.map_or("done".to_string(), vname);
+                let c = chan(v);
+                if v.map_or(true, |v| sv.succ[u][v]) {
+                    edges.push(format!("{from} {arrow} {target} {{ sync {c}?; }}"));
+                } else {
                     edges.push(format!(
-                        "init -> {} {{ sync {}?; }}",
-                        vname(v),
-                        chan(Some(v))
+                        "{from} -u-> {target} {{ sync {c}?; assign bad = 1; }}"
                     ));
                 }
-                "init".to_string()
-            } else {
-                vname(sv.tokens[0])
+            };
+            let all = || (0..k).map(Some).chain(std::iter::once(None));
+            locs.push("done".into());
+            let init = match entry {
+                Entry::Init => {
+                    locs.push("init".into());
+                    for v in 0..k {
+                        edges.push(format!(
+                            "init -> {} {{ sync {}?; }}",
+                            vname(v),
+                            chan(Some(v))
+                        ));
+                    }
+                    "init".to_string()
+                }
+                Entry::First => vname(sv.tokens[0]),
+                Entry::Carried => {
+                    locs.push("carried".into());
+                    for v in all() {
+                        succession(&mut edges, "carried", sv.tokens[0], v);
+                    }
+                    "carried".to_string()
+                }
             };
             for u in 0..k {
-                let arrow = if sv.controllable[u] { "->" } else { "-u->" };
                 let (dmin, dmax) = sv.duration[u];
-                for v in (0..k).map(Some).chain(std::iter::once(None)) {
+                for v in all() {
                     let target = v.map_or("done".to_string(), vname);
                     let c = chan(v);
                     let u_name = vname(u);
-                    if v.map_or(true, |v| sv.succ[u][v]) {
-                        edges.push(format!("{u_name} {arrow} {target} {{ sync {c}?; }}"));
-                    } else {
-                        edges.push(format!(
-                            "{u_name} -u-> {target} {{ sync {c}?; assign bad = 1; }}"
-                        ));
-                    }
+                    succession(&mut edges, &u_name, u, v);
                     if dmin > 0 {
                         edges.push(format!(
                             "{u_name} -u-> {target} {{ guard {clock} < {dmin}; sync {c}?; assign bad = 1; }}"
