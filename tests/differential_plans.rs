@@ -19,6 +19,7 @@ use std::cell::RefCell;
 use std::time::Instant;
 
 use brute::{BruteError, Cont, Net, Req};
+use domain_lang::diagnostic::Severity;
 use keen::exec::{simulate, Controller, Nature};
 use keen::vv::{compare_stnu, validate_plan, Semantics};
 use planner::search::{plan, Options, Outcome};
@@ -203,11 +204,22 @@ fn sweep(
         },
         TestRng::deterministic_rng(RngAlgorithm::ChaCha),
     );
+    if std::env::var("KEEN_DIFF_SURVEY").as_deref() == Ok("1") {
+        return survey(name, count, runner, check, t0);
+    }
+    // `KEEN_DIFF_ONLY=<text>`: only disagreements whose message contains it fail, so that
+    // shrinking minimises one kind while another is still open.
+    let only = std::env::var("KEEN_DIFF_ONLY").ok();
     let result = runner.run(&plangen::spec(), |spec| {
         let mut t = tally.borrow_mut();
         t.cases += 1;
         let seed = t.cases as u64;
-        check(&spec, &mut t, seed).map_err(TestCaseError::fail)
+        match check(&spec, &mut t, seed) {
+            Err(why) if !matches!(&only, Some(o) if !why.contains(o.as_str())) => {
+                Err(TestCaseError::fail(why))
+            }
+            _ => Ok(()),
+        }
     });
     let tally = tally.into_inner();
     eprintln!("{name}: {tally:?} in {:.1} s", t0.elapsed().as_secs_f64());
@@ -224,6 +236,49 @@ fn sweep(
             TestError::Abort(why) => panic!("{name}: aborted: {why}"),
         }
     }
+    tally
+}
+
+/// `KEEN_DIFF_SURVEY=1`: every case runs (no stop at the first disagreement, no shrinking);
+/// disagreements are counted by their first line, the first of each kind printed in full,
+/// and the sweep fails at the end if there was any. For long runs.
+fn survey(
+    name: &str,
+    count: u32,
+    mut runner: TestRunner,
+    check: impl Fn(&plangen::Spec, &mut Tally, u64) -> Result<(), String>,
+    t0: Instant,
+) -> Tally {
+    use proptest::strategy::{Strategy, ValueTree};
+    let strategy = plangen::spec();
+    let mut tally = Tally::default();
+    let mut kinds: std::collections::BTreeMap<String, usize> = Default::default();
+    for _ in 0..count {
+        let spec = strategy
+            .new_tree(&mut runner)
+            .expect("the spec strategy never rejects")
+            .current();
+        tally.cases += 1;
+        let seed = tally.cases as u64;
+        if let Err(why) = check(&spec, &mut tally, seed) {
+            let kind = why.lines().next().unwrap_or_default().to_string();
+            let seen = kinds.entry(kind).or_default();
+            if *seen == 0 {
+                let (d, p) = spec.ddl();
+                eprintln!("{name}: disagreement: {why}\n{spec:?}\n{d}{p}");
+            }
+            *seen += 1;
+        }
+    }
+    eprintln!(
+        "{name}: {tally:?} in {:.1} s; disagreements by kind: {kinds:#?}",
+        t0.elapsed().as_secs_f64()
+    );
+    assert!(
+        kinds.is_empty(),
+        "{name}: {} kinds of disagreement",
+        kinds.len()
+    );
     tally
 }
 
@@ -414,4 +469,219 @@ fn brute_grid_is_stable() {
     }
     eprintln!("grid stability: {compared} verdicts compared, {dc} DC");
     assert!(compared >= 300, "{compared}");
+}
+
+/// Planner options of the generated problems: the first consistent plan, DC or not (so that
+/// both verdicts are compared), within a node count (deterministic).
+fn plan_opts() -> Options {
+    Options {
+        node_limit: Some(3000),
+        time_limit: None,
+        allow_non_dc: true,
+        ..Options::default()
+    }
+}
+
+/// A generated domain and problem through the whole chain: planner → validator (accepts) →
+/// native DC (both algorithms, both semantics; the planner's own verdict too) → game DC on
+/// the plan's encoding (both semantics) → brute force on the plan's network → when DC, the
+/// dispatcher and the game's strategy controller played against random and adversarial
+/// natures, without a violation.
+fn judge_plan(spec: &plangen::Spec, tally: &mut Tally, seed: u64) -> Result<(), String> {
+    let (d, p) = spec.ddl();
+    judge_ddl(&d, &p, tally, seed)
+}
+
+/// [`judge_plan`] on a domain and problem text.
+fn judge_ddl(d: &str, p: &str, tally: &mut Tally, seed: u64) -> Result<(), String> {
+    let (domain, problem) = match domain_lang::lower::load(d, Some(p)) {
+        Ok(loaded) => loaded,
+        // Windows that contradict each other: lowering proves there is no plan.
+        Err(e)
+            if e.domain.is_empty()
+                && e.problem
+                    .iter()
+                    .all(|d| d.code == "E0409" || d.severity != Severity::Error) =>
+        {
+            tally.no_plan += 1;
+            return Ok(());
+        }
+        Err(e) => return Err(format!("the generated DDL does not load: {e:?}")),
+    };
+    let problem = problem.ok_or("the generated problem is missing")?;
+    let (plan, planner_dc) = match plan(&domain, &problem, &plan_opts()) {
+        Ok(Outcome::Found { plan, dc, .. }) => (*plan, dc),
+        Ok(_) => {
+            tally.no_plan += 1;
+            return Ok(());
+        }
+        Err(e) => return Err(format!("planning error: {e}")),
+    };
+    tally.plans += 1;
+    let report = planner::validate::validate(&domain, &problem, &plan);
+    if !report.is_valid() {
+        return Err(format!(
+            "the validator rejects the planner's plan: {:?}\n{}",
+            report.violations,
+            plan.to_json()
+        ));
+    }
+    let Some(stnu) = plan.to_stnu()? else {
+        return Err("the plan's network has an unbounded contingent link".into());
+    };
+    let zero_lower = stnu.contingents().iter().any(|c| c.lower == 0);
+    tally.with_contingent += usize::from(!stnu.contingents().is_empty());
+    let net = net_of_stnu(&stnu);
+    let show = |why: String| format!("{why}\n--- plan ---\n{}", plan.to_json());
+    for (i, sem) in [Semantics::Standard, Semantics::InstantaneousReaction]
+        .into_iter()
+        .enumerate()
+    {
+        if zero_lower && sem == Semantics::InstantaneousReaction {
+            tally.ir_skipped_zero_lower += 1;
+            continue;
+        }
+        let morris = is_dc(&stnu, Algorithm::Morris, sem).map_err(|e| e.to_string())?;
+        let rul = is_dc(&stnu, Algorithm::Rul, sem).map_err(|e| e.to_string())?;
+        if morris != rul {
+            return Err(show(format!("{sem:?}: Morris says {morris}, RUL⁻ {rul}")));
+        }
+        if sem == Semantics::Standard && planner_dc != rul {
+            return Err(show(format!(
+                "the planner says DC {planner_dc}, RUL⁻ {rul}"
+            )));
+        }
+        tally.compared[i] += 1;
+        tally.dc[i] += usize::from(rul);
+        let game = validate_plan(&plan, &domain, sem, false, &game_opts())
+            .map_err(|e| show(format!("{sem:?}: the game route fails: {e}")))?;
+        let brute = brute::decide(&net, brute_sem(sem), BRUTE_BUDGET);
+        match brute {
+            Ok(_) => tally.brute[i] += 1,
+            Err(BruteError::Budget(_) | BruteError::TooLarge(_)) => tally.brute_over_budget += 1,
+            Err(ref e) => return Err(show(format!("brute force refused the network: {e:?}"))),
+        }
+        if game.game == Verdict::Unknown {
+            tally.game_unknown += 1;
+        } else if !game.agree() || brute.as_ref().is_ok_and(|&b| b != rul) {
+            return Err(show(format!(
+                "{sem:?}: native DC {rul}, game {:?}, brute force {brute:?}",
+                game.game
+            )));
+        }
+        if rul && sem == Semantics::Standard {
+            let mut controllers = vec![Controller::from_plan(plan.clone())
+                .map_err(|e| show(format!("DC, yet no dispatcher: {e}")))?];
+            if game.game == Verdict::Winning {
+                controllers.push(
+                    Controller::from_strategy(plan.clone(), &domain, &game_opts())
+                        .map_err(|e| show(format!("winning, yet no strategy: {e}")))?,
+                );
+            }
+            for c in &controllers {
+                for nature in [Nature::Random, Nature::Adversarial] {
+                    let r = simulate(c, nature, 8, seed);
+                    tally.simulations += r.runs;
+                    if r.violations > 0 {
+                        return Err(show(format!(
+                            "DC, yet the {:?} controller breaks the plan against {nature:?}: {:?}",
+                            c.kind(),
+                            r.first_failure
+                        )));
+                    }
+                }
+            }
+        }
+    }
+    Ok(())
+}
+
+/// Generated domains and problems through planner, validator, both DC routes, the brute
+/// force oracle and the controllers.
+#[test]
+fn generated_plans_agree_on_every_route() {
+    let tally = sweep("generated plans", cases(2500), judge_plan);
+    assert!(tally.plans * 2 >= tally.cases, "{tally:?}");
+    assert!(tally.with_contingent * 2 >= tally.plans, "{tally:?}");
+}
+
+/// Defect 3 of issue #19, the issue's reproducer: a rigid uncontrollable `U() [5, 5]` meets a
+/// zero-long `Z()` that must end at 5. The controller knows when `U` ends (it is rigid), so
+/// the plan is DC (native, brute force); the game lost it because its lane waited for the
+/// ε-delayed observation of `U`'s end before ending `Z`.
+#[test]
+fn defect3_rigid_uncontrollable_then_zero_duration() {
+    let domain = "DOMAIN D3 {
+	TEMPORAL_MODULE temporal_module = [0, 20], 20;
+	COMP_TYPE SingletonStateVariable T (U(), Z(), W())
+	{
+		VALUE <u> U() [5, 5]
+		MEETS { Z(); }
+		VALUE Z() [0, +INF]
+		MEETS { W(); }
+		VALUE W() [1, +INF]
+		MEETS { U(); }
+	}
+	COMPONENT C {FLEXIBLE t(primitive)} : T;
+}
+";
+    let problem = "PROBLEM D3_P (DOMAIN D3)
+{
+	f <fact> C.t.U() AT [0, 0] [5, 5] [5, 5];
+	g <goal> C.t.Z() AT [5, 5] [5, 5] [0, 0];
+}
+";
+    let mut tally = Tally::default();
+    judge_ddl(domain, problem, &mut tally, 1).unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!((tally.plans, tally.dc[0]), (1, 1), "{tally:?}");
+}
+
+/// Defect 3 as the plan generator found it (shrunk): a zero-long controllable token, then a
+/// zero-long rigid uncontrollable one (`<u> V1() [0, 0]`), horizon 4.
+#[test]
+fn defect3_generated_zero_long_rigid_uncontrollable() {
+    let spec = plangen::Spec {
+        horizon: 4,
+        lanes: vec![vec![
+            plangen::Tok {
+                lower: 0,
+                width: Some(0),
+                uncontrollable: false,
+            },
+            plangen::Tok {
+                lower: 0,
+                width: Some(0),
+                uncontrollable: true,
+            },
+        ]],
+        observations: vec![],
+        syncs: vec![],
+        goals: vec![],
+    };
+    let mut tally = Tally::default();
+    judge_plan(&spec, &mut tally, 1).unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!((tally.plans, tally.dc[0]), (1, 1), "{tally:?}");
+}
+
+/// Defect 4 of issue #19 as the plan generator found it (shrunk): three observations, the
+/// second lasting exactly 1. The plan's network dropped the observations' durations, so the
+/// simulator's nature (which plays the plan's network) ended `O1` at times the game (which
+/// keeps them) deems impossible, and the strategy controller had no move.
+#[test]
+fn defect4_generated_observation_durations() {
+    let obs = |lower, width| plangen::Obs { lower, width };
+    let spec = plangen::Spec {
+        horizon: 4,
+        lanes: vec![vec![plangen::Tok {
+            lower: 0,
+            width: Some(0),
+            uncontrollable: false,
+        }]],
+        observations: vec![obs(1, 2), obs(1, 0), obs(2, 0)],
+        syncs: vec![],
+        goals: vec![],
+    };
+    let mut tally = Tally::default();
+    judge_plan(&spec, &mut tally, 1).unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!((tally.plans, tally.dc[0]), (1, 1), "{tally:?}");
 }

@@ -53,7 +53,7 @@
 //!
 //! This is a proof sketch, not a proof; the tests check it where it can fail: the verdicts
 //! at `N` and at finer grids agree (`brute_grid_is_stable` in `tests/differential_plans.rs`),
-//! and the hand-solved cases below cover both semantics on both sides.
+//! and the hand-solved cases of `brute_hand_solved_cases` cover both semantics, DC and not.
 
 use std::collections::{HashMap, HashSet};
 
@@ -288,7 +288,7 @@ impl Game {
             } else {
                 -age
             };
-            r.lower.is_none_or(|l| diff >= l) && r.upper.is_none_or(|u| diff <= u)
+            !matches!(r.lower, Some(l) if diff < l) && !matches!(r.upper, Some(u) if diff > u)
         })
     }
 
@@ -507,10 +507,4 @@ impl Game {
         }
         Ok(true)
     }
-}
-
-#[cfg(test)]
-mod tests {
-    // The hand-solved cases are in tests/differential_plans.rs (a `support` module has no
-    // test harness of its own).
 }

@@ -104,7 +104,7 @@ fn end(lanes: usize) -> impl Strategy<Value = End> {
     (0..=lanes, 0usize..3).prop_map(|(lane, index)| End { lane, index })
 }
 
-/// The proptest strategy of specs: 1 to 3 lanes of 1 to 3 tokens, up to 2 observations,
+/// The proptest strategy of specs: 1 to 3 lanes of 1 to 3 tokens, up to 3 observations,
 /// up to 3 synchronisations and 2 goals, horizon 4 to 12.
 pub fn spec() -> impl Strategy<Value = Spec> {
     (1usize..=3).prop_flat_map(|lanes| {
@@ -113,7 +113,7 @@ pub fn spec() -> impl Strategy<Value = Spec> {
             prop::collection::vec(prop::collection::vec(tok(), 1..=3), lanes),
             prop::collection::vec(
                 (1i64..=4, 0i64..=3).prop_map(|(lower, width)| Obs { lower, width }),
-                0..=2,
+                0..=3,
             ),
             prop::collection::vec(
                 (
