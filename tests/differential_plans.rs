@@ -7,8 +7,16 @@
 //! minimal case, printed with its network or DDL text): contingent links, shared timelines,
 //! rigid links, zero-duration values, observations and synchronisations.
 //!
-//! Case counts: `KEEN_DIFF_CASES` (default: what `cargo test --release` runs in about a
-//! minute on two cores) sets the number of specs of each sweep, for a scheduled long run.
+//! Environment, for a scheduled long run: `KEEN_DIFF_CASES` sets the number of cases of each
+//! sweep (default: what `cargo test --release` runs in about half a minute on two cores),
+//! `KEEN_DIFF_SEED` the generator's seed, `KEEN_DIFF_SURVEY=1` runs every case and reports
+//! the disagreements by kind instead of stopping at the first and shrinking it, and
+//! `KEEN_DIFF_ONLY=<text>` shrinks only disagreements whose message contains the text:
+//!
+//! ```text
+//! KEEN_DIFF_SURVEY=1 KEEN_DIFF_CASES=1000000 KEEN_DIFF_SEED=$(date +%s) \
+//!     cargo test --release -p keen --test differential_plans -- --nocapture
+//! ```
 
 #[path = "support/brute.rs"]
 mod brute;
@@ -39,12 +47,14 @@ fn game_opts() -> SolveOptions {
     }
 }
 
-/// The number of cases of a sweep: `KEEN_DIFF_CASES` when set, else `default`.
+/// The number of cases of a sweep: `KEEN_DIFF_CASES` when set, else `default` (a tenth of it
+/// in an unoptimised build, which is about ten times slower).
 fn cases(default: u32) -> u32 {
     match std::env::var("KEEN_DIFF_CASES") {
         Ok(v) => v
             .parse()
             .unwrap_or_else(|_| panic!("KEEN_DIFF_CASES={v} is not a count")),
+        Err(_) if cfg!(debug_assertions) => default / 10,
         Err(_) => default,
     }
 }
@@ -186,6 +196,22 @@ fn run_dispatcher(stnu: &Stnu, seed: u64) -> Result<(), String> {
     Ok(())
 }
 
+/// The specs' generator: ChaCha, seeded by `KEEN_DIFF_SEED` (a number; a scheduled run
+/// passes a new one each time) or proptest's fixed deterministic seed.
+fn rng() -> TestRng {
+    match std::env::var("KEEN_DIFF_SEED") {
+        Ok(v) => {
+            let seed: u64 = v
+                .parse()
+                .unwrap_or_else(|_| panic!("KEEN_DIFF_SEED={v} is not a number"));
+            let mut bytes = [0u8; 32];
+            bytes[..8].copy_from_slice(&seed.to_le_bytes());
+            TestRng::from_seed(RngAlgorithm::ChaCha, &bytes)
+        }
+        Err(_) => TestRng::deterministic_rng(RngAlgorithm::ChaCha),
+    }
+}
+
 /// Runs `check` on `count` specs (deterministic ChaCha runner, shrinking on failure) and
 /// fails with the minimal failing spec.
 fn sweep(
@@ -202,7 +228,7 @@ fn sweep(
             max_shrink_iters: 2000,
             ..Config::default()
         },
-        TestRng::deterministic_rng(RngAlgorithm::ChaCha),
+        rng(),
     );
     if std::env::var("KEEN_DIFF_SURVEY").as_deref() == Ok("1") {
         return survey(name, count, runner, check, t0);
@@ -261,7 +287,9 @@ fn survey(
         tally.cases += 1;
         let seed = tally.cases as u64;
         if let Err(why) = check(&spec, &mut tally, seed) {
-            let kind = why.lines().next().unwrap_or_default().to_string();
+            // The kind: the first line up to its details (runs, schedules, plans).
+            let first = why.lines().next().unwrap_or_default();
+            let kind = first[..first.find(['(', '{']).unwrap_or(first.len())].to_string();
             let seen = kinds.entry(kind).or_default();
             if *seen == 0 {
                 let (d, p) = spec.ddl();
@@ -468,7 +496,7 @@ fn brute_grid_is_stable() {
         }
     }
     eprintln!("grid stability: {compared} verdicts compared, {dc} DC");
-    assert!(compared >= 300, "{compared}");
+    assert!(compared as u32 >= cases(300), "{compared}");
 }
 
 /// Planner options of the generated problems: the first consistent plan, DC or not (so that

@@ -37,14 +37,16 @@ pub struct Obs {
     pub width: i64,
 }
 
-/// A token end: lane `lane` (index `lanes.len()` is the observations), token `index`
-/// (taken modulo the lane's length).
+/// A token's end (or start): lane `lane` (index `lanes.len()` is the observations), token
+/// `index` (taken modulo the lane's length).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct End {
     /// Lane.
     pub lane: usize,
     /// Token.
     pub index: usize,
+    /// The token's start instead (the previous token's end, or the origin).
+    pub start: bool,
 }
 
 /// A synchronisation: `to.end − from.end ∈ [lower, upper]`.
@@ -101,7 +103,11 @@ fn tok() -> impl Strategy<Value = Tok> {
 }
 
 fn end(lanes: usize) -> impl Strategy<Value = End> {
-    (0..=lanes, 0usize..3).prop_map(|(lane, index)| End { lane, index })
+    (0..=lanes, 0usize..3, prop::bool::weighted(0.3)).prop_map(|(lane, index, start)| End {
+        lane,
+        index,
+        start,
+    })
 }
 
 /// The proptest strategy of specs: 1 to 3 lanes of 1 to 3 tokens, up to 3 observations,
@@ -170,10 +176,16 @@ impl Spec {
         }
     }
 
-    /// The end point of `e` in [`Spec::net`]'s numbering, if that lane has tokens.
+    /// The point of `e` in [`Spec::net`]'s numbering, if that lane has tokens.
     fn point(&self, e: End, ends: &[Vec<usize>]) -> Option<usize> {
         let lane = ends.get(e.lane)?;
-        (!lane.is_empty()).then(|| lane[e.index % lane.len()])
+        let i = e.index % lane.len().max(1);
+        match (lane.is_empty(), e.start, i) {
+            (true, _, _) => None,
+            (false, true, 0) => Some(0),
+            (false, true, i) => Some(lane[i - 1]),
+            (false, false, i) => Some(lane[i]),
+        }
     }
 
     /// The plan-shaped STNU, with point names: `Z` (the origin, where every lane's first
@@ -270,8 +282,9 @@ impl Spec {
     /// next) and `Rest` (`[0, +INF]`, after the last and before the first, so that the
     /// planner can close the timeline at the horizon); the fact is `V0` at the origin and the
     /// goal `V<m−1>` (within the goal window of the lane, if any). A synchronisation becomes
-    /// `END-END [l, u]` from its reference token's value to its constrained one (an
-    /// observation's value with `<?>`: nature's tokens are never planned). Observations are
+    /// `END-END`, `START-END`, `END-START` or `START-START [l, u]` from its reference token's
+    /// value to its constrained one (an observation's value with `<?>`: nature's tokens are
+    /// never planned). Observations are
     /// facts of the external component `Ext`, end windows cumulated from their durations,
     /// the last one ending at the horizon.
     pub fn ddl(&self) -> (String, String) {
@@ -352,9 +365,12 @@ impl Spec {
             };
             let list = &mut blocks[pos].1;
             let c = list.len();
+            let side = |start: bool| if start { "START" } else { "END" };
             list.push(format!(
-                "\t\t\tcd{c} {}{target};\n\t\t\tEND-END [{}, {}] cd{c};\n",
+                "\t\t\tcd{c} {}{target};\n\t\t\t{}-{} [{}, {}] cd{c};\n",
                 if obs { "<?> " } else { "" },
+                side(s.from.start),
+                side(s.to.start),
                 s.lower,
                 s.upper.map_or("+INF".to_string(), |u| u.to_string())
             ));
