@@ -457,14 +457,15 @@ fn brute_hand_solved_cases() {
     assert_eq!(brute_both(&wait), (Ok(true), Ok(true)));
 }
 
-/// The oracle's grid: its verdict at `2K + 1` ticks per unit is the verdict at finer grids,
-/// on random small STNUs (both semantics).
+/// The oracle's grid: its verdict at `2K + 1` ticks per unit is the verdict at a finer grid,
+/// and the native checker's, on random small STNUs (any shape, negative bounds; both
+/// semantics).
 #[test]
-fn brute_grid_is_stable() {
+fn brute_grid_is_stable_and_agrees_with_native() {
     use planner::temporal::random::random_stnu;
     use rand::Rng;
     let mut rng = ChaCha8Rng::seed_from_u64(19);
-    let (mut compared, mut dc) = (0, 0);
+    let (mut compared, mut dc, mut unit_grid_wrong) = (0, 0, 0);
     for i in 0..cases(300) {
         let n = rng.gen_range(3..=5);
         let k = rng.gen_range(1..=2);
@@ -483,19 +484,29 @@ fn brute_grid_is_stable() {
             let coarse = brute::decide_at(&net, sem, grid, BRUTE_BUDGET);
             let fine = brute::decide_at(&net, sem, 2 * grid + 1, BRUTE_BUDGET);
             if let (Ok(c), Ok(f)) = (&coarse, &fine) {
-                assert_eq!(
-                    c,
-                    f,
-                    "#{i} {sem:?}: {c} at {grid} ticks per unit, {f} at {}\n{}",
+                let native_sem = match sem {
+                    brute::Semantics::Standard => Semantics::Standard,
+                    brute::Semantics::InstantaneousReaction => Semantics::InstantaneousReaction,
+                };
+                let native = is_dc(&stnu, Algorithm::Rul, native_sem).expect("a valid STNU");
+                assert!(
+                    *c == *f && *c == native,
+                    "#{i} {sem:?}: {c} at {grid} ticks per unit, {f} at {}, native {native}\n{}",
                     2 * grid + 1,
                     temporal::write_text(&stnu)
                 );
                 compared += 1;
                 dc += usize::from(*c);
+                // How often a grid of one tick per unit would be wrong (why the grid is finer).
+                if grid > 1 && brute::decide_at(&net, sem, 1, BRUTE_BUDGET) == Ok(!native) {
+                    unit_grid_wrong += 1;
+                }
             }
         }
     }
-    eprintln!("grid stability: {compared} verdicts compared, {dc} DC");
+    eprintln!(
+        "grid stability: {compared} verdicts compared, {dc} DC, {unit_grid_wrong} wrong at one tick per unit"
+    );
     assert!(compared as u32 >= cases(300), "{compared}");
 }
 

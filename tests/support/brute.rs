@@ -52,7 +52,7 @@
 //!   so restricting both players to the grid loses neither player a move that matters.
 //!
 //! This is a proof sketch, not a proof; the tests check it where it can fail: the verdicts
-//! at `N` and at finer grids agree (`brute_grid_is_stable` in `tests/differential_plans.rs`),
+//! at `N` and at finer grids agree (`brute_grid_is_stable_and_agrees_with_native` in `tests/differential_plans.rs`),
 //! and the hand-solved cases of `brute_hand_solved_cases` cover both semantics, DC and not.
 
 use std::collections::{HashMap, HashSet};
