@@ -457,6 +457,72 @@ impl Plan {
         Ok(Some(net))
     }
 
+    /// Sets every token's `start_window`, `end_window` and `duration` to what the network
+    /// implies (contingent links read as the intervals nature stays in): the stored windows
+    /// are derived data, and whoever edits the network recomputes them here. `Err` when the
+    /// network has no schedule (the stored windows are then left as they were) or a link
+    /// names an unknown time point.
+    pub fn refresh_windows(&mut self) -> Result<(), String> {
+        use crate::temporal::{Stn, TimePointId as T};
+        let mut stn = Stn::new();
+        for i in 0..self.network.time_points.len() {
+            stn.add_time_point(format!("{i}"));
+        }
+        let bounds = self
+            .network
+            .requirements
+            .iter()
+            .map(|l| (l.from, l.to, l.bounds))
+            .chain(
+                self.network
+                    .contingents
+                    .iter()
+                    .map(|l| (l.activation, l.contingent, l.bounds)),
+            );
+        for (x, y, b) in bounds {
+            let (x, y) = (T(x.0), T(y.0));
+            let edges = [
+                (x, y, b.ub.as_finite()),
+                (y, x, b.lb.as_finite().map(|l| -l)),
+            ];
+            for (a, c, w) in edges {
+                let Some(w) = w else { continue };
+                stn.add_constraint(a, c, w)
+                    .map_err(|e| e.to_string())?
+                    .map_err(|_| "the network has no schedule".to_string())?;
+            }
+        }
+        let m = stn.minimal_network().map_err(|e| e.to_string())?;
+        let implied = |x: TimePointId, y: TimePointId| Interval {
+            lb: m[y.index()][x.index()].map_or(Bound::NegInf, |v| Bound::Finite(-v)),
+            ub: m[x.index()][y.index()].map_or(Bound::PosInf, Bound::Finite),
+        };
+        // Windows are absolute times; the network is relative to the origin.
+        let origin = self.origin;
+        let abs = |i: Interval| {
+            let sh = |t: Bound| match t {
+                Bound::Finite(v) => Bound::Finite(v + origin),
+                other => other,
+            };
+            Interval {
+                lb: sh(i.lb),
+                ub: sh(i.ub),
+            }
+        };
+        let n = self.network.time_points.len();
+        for tl in &mut self.timelines {
+            for t in &mut tl.tokens {
+                if t.start.index() >= n || t.end.index() >= n {
+                    return Err(format!("token {} names an unknown time point", t.id.0));
+                }
+                t.start_window = abs(implied(TimePointId::ORIGIN, t.start));
+                t.end_window = abs(implied(TimePointId::ORIGIN, t.end));
+                t.duration = implied(t.start, t.end);
+            }
+        }
+        Ok(())
+    }
+
     /// The readable timeline view: one line per token.
     pub fn timeline_view(&self) -> String {
         self.to_string()

@@ -33,7 +33,12 @@
 //! - **problem**: facts, goals and observations are matched to distinct plan tokens (same
 //!   timeline and value, parameters equal to the bindings and to each other where a variable is
 //!   shared, problem parameter constraints true, AT windows entailed, problem relations entailed);
-//!   an observation's end is a contingent point linked from the origin over exactly its end window.
+//!   observations are nature's promise, stated exactly: with `[p, q]` the range nature's links
+//!   give an observation's start (`[0, 0]` at the origin), `W` its end window and `D` its
+//!   value's duration within its duration window, its end is a contingent point linked either
+//!   from the origin over exactly `W` with every duration from every start inside `D`, or from
+//!   its start over exactly `D` with every end inside `W`, and `[p, q]` lies in its start
+//!   window (the rule of `planner::search`'s *Observations*, checked here on its own).
 //!
 //! Parameter constraints are evaluated on bound parameters; a constraint over an open parameter
 //! (a range or set in the plan) counts as satisfied only when every value of the open domains
@@ -1004,11 +1009,14 @@ impl Checker<'_> {
             };
             let observation = pt.kind == m::TokenKind::Observation;
             let windows_ok = if observation {
-                self.plan.network.contingents.iter().any(|l| {
-                    l.contingent == t.end
-                        && l.activation == o
-                        && l.bounds == origin_shift(pt.window.end)
-                }) && self.dist.entails(o, t.start, origin_shift(pt.window.start))
+                self.states_observation(
+                    t,
+                    origin_shift(pt.window.start),
+                    origin_shift(pt.window.end),
+                    self.domain.values[pt.value]
+                        .duration
+                        .intersect(&pt.window.duration),
+                )
             } else {
                 self.dist.entails(o, t.start, origin_shift(pt.window.start))
                     && self.dist.entails(o, t.end, origin_shift(pt.window.end))
@@ -1024,7 +1032,9 @@ impl Checker<'_> {
                         PlanInterval(t.end_window),
                         PlanInterval(t.duration),
                         if observation {
-                            " (an observation's end must be a contingent point over its end window)"
+                            " (an observation's end must be a contingent point whose one link, \
+                             from the origin over its end window or from its start over its \
+                             duration, implies the other)"
                         } else {
                             ""
                         }
@@ -1130,6 +1140,76 @@ impl Checker<'_> {
             *vars = saved;
         }
         false
+    }
+}
+
+impl Checker<'_> {
+    /// Nature's range of `x` relative to the origin, from the contingent links alone (what
+    /// nature may do there, whatever the controller's constraints): a contingent point lies
+    /// its link's bounds after its activation; any other point in the window the network
+    /// implies.
+    fn nature_range(&self, x: TimePointId) -> Interval {
+        let links = &self.plan.network.contingents;
+        let mut at = x;
+        let (mut lb, mut ub) = (Bound::ZERO, Bound::ZERO);
+        // A chain of links visits each contingent point once; a longer walk is a cycle, which
+        // the well-formedness check rejects before.
+        for _ in 0..=links.len() {
+            let Some(l) = links.iter().find(|l| l.contingent == at) else {
+                let w = self.tp_time(at);
+                return Interval {
+                    lb: lb.checked_add(w.lb).unwrap_or(Bound::NegInf),
+                    ub: ub.checked_add(w.ub).unwrap_or(Bound::PosInf),
+                };
+            };
+            lb = lb.checked_add(l.bounds.lb).unwrap_or(Bound::NegInf);
+            ub = ub.checked_add(l.bounds.ub).unwrap_or(Bound::PosInf);
+            at = l.activation;
+        }
+        Interval::ANY
+    }
+
+    /// Whether the network states observation `t` exactly as the problem's nature promises
+    /// it: it starts (where the previous observation ends) inside its `start` window, and its
+    /// end is a contingent point with one link, either from the origin over its `end` window
+    /// with every duration from every start inside `duration`, or from its start over
+    /// `duration` with every end inside `end`. A link that narrows nature is a false promise;
+    /// one that widens it lets nature break the domain.
+    fn states_observation(
+        &self,
+        t: &Token,
+        start: Interval,
+        end: Interval,
+        duration: Interval,
+    ) -> bool {
+        let Some(link) = self
+            .plan
+            .network
+            .contingents
+            .iter()
+            .find(|l| l.contingent == t.end)
+        else {
+            return false;
+        };
+        let from = self.nature_range(t.start);
+        let sum = |x: Bound, y: Bound| x.checked_add(y);
+        let ends = (sum(from.lb, duration.lb), sum(from.ub, duration.ub));
+        let (Some(earliest), Some(latest)) = ends else {
+            return false;
+        };
+        let latest_start_plus_least = sum(from.ub, duration.lb);
+        let earliest_start_plus_most = sum(from.lb, duration.ub);
+        let stated = if link.activation == TimePointId::ORIGIN {
+            link.bounds == end
+                && latest_start_plus_least.is_some_and(|v| v <= end.lb)
+                && earliest_start_plus_most.is_some_and(|v| v >= end.ub)
+        } else {
+            link.activation == t.start
+                && link.bounds == duration
+                && earliest >= end.lb
+                && latest <= end.ub
+        };
+        stated && start.includes(&from)
     }
 }
 

@@ -938,7 +938,10 @@ fn plan_stage(run: &mut Run<'_>, domain: &Domain, problem: &Problem) -> Option<P
             stats,
             non_dc_candidate,
         } => {
-            let why = if non_dc_candidate {
+            let why = if stats.nodes == 0 {
+                // The search root failed: the problem's own constraints, before any choice.
+                "the problem's own windows, relations and parameter constraints contradict each other"
+            } else if non_dc_candidate {
                 "consistent candidate plans exist, but none is dynamically controllable"
             } else if opts.allow_non_dc {
                 "no consistent plan"

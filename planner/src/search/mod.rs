@@ -9,6 +9,30 @@
 //! inconsistency prunes every plan below the node (the network stays pseudo-controllable for
 //! that scenario). The plan's own network records the real links, with contingent links.
 //!
+//! **Observations** (the tokens of external timelines) are nature's, never the controller's
+//! obligations: the plan's network must let nature do exactly what the problem and the domain
+//! promise, no less (a narrower link would make a DC verdict false) and no more (nature
+//! breaking a duration the domain states is not a scenario the plan must survive, and the game
+//! route, whose lanes execute a timeline's boundaries in order, would read it otherwise).
+//! Observation `k` of an external timeline (in the order of their start, then end, windows) is
+//! laid back to back after observation `k − 1` (the first at the origin), so its start is the
+//! previous end `e_{k−1}`. The promise is: `e_{k−1}` in its start window `S_k`, its end `e_k`
+//! in its end window `W_k = [a, b]`, and `e_k − e_{k−1}` in `D_k = [l, u]`, the value's duration
+//! bounds within the problem's duration window. An STNU gives each contingent point one
+//! activation, so the plan states observation `k` by one contingent link, chosen from the range
+//! `[p, q]` that the links before give `e_{k−1}` (`[0, 0]` at the origin):
+//! - from the origin over `W_k` when the duration is implied: `q + l ≤ a` and `p + u ≥ b`
+//!   (every end of the window is at least `l`, at most `u` after every possible start, so no
+//!   observation ends before it starts or breaks `D_k`);
+//! - else from its start over `D_k` when the window is implied: `p + l ≥ a` and `q + u ≤ b`;
+//! - else both bind (nature's end would be `max`/`min` of the two), no single link states it,
+//!   and planning stops with [`PlanningError::ObservationLayout`] naming the observation; so
+//!   it does when `[p, q]` is not inside `S_k`.
+//!
+//! Declared windows are never narrowed. The validator checks the same rule on the plan's links
+//! independently. (Issue 14 replaces the back-to-back layout by declared windows with nature's
+//! fillers in the gaps; each of nature's points there gets its link by the same rule.)
+//!
 //! **Flaws and resolvers**, in the order they are picked:
 //! 1. *placement* of an unscheduled token (a fact, goal, or expanded target): one branch per
 //!    open gap of its timeline, left to right (earliest first). Placing also posts the least
@@ -151,6 +175,33 @@ pub enum PlanningError {
     /// The temporal library rejected a network (a bug or an overflow).
     #[error("temporal network: {0}")]
     Temporal(String),
+    /// A problem variable bound to a value outside its type (the front end reports these; a
+    /// problem built otherwise can still carry one).
+    #[error(
+        "problem variable ?{var} is bound to {value}, which is not a value of its type `{ty}`"
+    )]
+    Binding {
+        /// The variable's name, without `?`.
+        var: String,
+        /// The value, as written.
+        value: String,
+        /// The variable's type.
+        ty: String,
+    },
+    /// Observations of an external timeline that no contingent link per observation can state
+    /// exactly (see the module documentation, *Observations*).
+    #[error("observation `{label}`{}: {why}", after.as_ref().map(|a| format!(" (after `{a}`)")).unwrap_or_default())]
+    ObservationLayout {
+        /// The observation's label.
+        label: String,
+        /// The observation before it on its timeline, if any.
+        after: Option<String>,
+        /// Why its window and duration cannot be stated.
+        why: String,
+    },
+    /// A broken invariant of the planner itself (a bug).
+    #[error("internal error: {0}")]
+    Internal(String),
 }
 
 /// A token's parameter variables (inline: states are cloned at every branch).
@@ -281,8 +332,9 @@ pub fn plan(domain: &Domain, problem: &Problem, opts: &Options) -> Result<Outcom
         problem_reason: Rc::from("problem relation"),
     };
     let result = match s.root() {
-        None => Ok(None),
-        Some(st) => s.dfs(st),
+        Ok(None) => Ok(None),
+        Ok(Some(st)) => s.dfs(st),
+        Err(e) => Err(e),
     };
     s.stats.micros = started.elapsed().as_micros() as u64;
     match result {
@@ -343,12 +395,83 @@ fn gap_table(d: &Domain) -> Vec<Vec<Option<i64>>> {
 /// The duration a value takes in the pruning scenario: nature's latest choice for
 /// uncontrollable values, the declared bounds otherwise.
 fn scenario(v: &domain_lang::model::Value) -> Interval {
-    match (v.controllability, v.duration.ub) {
-        (MCtl::Uncontrollable, Bound::Finite(u)) => Interval {
+    match v.controllability {
+        MCtl::Uncontrollable => latest(v.duration),
+        _ => v.duration,
+    }
+}
+
+/// Nature's latest choice in `b`: `[u, u]`, or `b` itself when unbounded.
+fn latest(b: Interval) -> Interval {
+    match b.ub {
+        Bound::Finite(u) => Interval {
             lb: Bound::Finite(u),
             ub: Bound::Finite(u),
         },
-        _ => v.duration,
+        _ => b,
+    }
+}
+
+/// The one contingent link that states an observation exactly (module docs, *Observations*).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum ObservationLink {
+    /// From the origin over the end window: the duration is implied.
+    FromOrigin(Interval),
+    /// From the observation's start over its duration: the end window is implied.
+    FromStart(Interval),
+}
+
+/// The link of an observation that starts in `from` (nature's range of the previous boundary,
+/// relative to the origin) with start window `start`, end window `end` and duration bounds
+/// `duration` (the value's, within the problem's). `Ok(None)`: nature cannot do what the
+/// problem says (no plan); `Err`: no single link states it (why, in words).
+fn observation_link(
+    from: Interval,
+    start: Interval,
+    end: Interval,
+    duration: Interval,
+) -> Result<Option<ObservationLink>, String> {
+    if end.is_empty() || duration.is_empty() {
+        return Ok(None);
+    }
+    if !start.includes(&from) {
+        return Err(format!(
+            "it starts where the previous observation of its timeline ends (at the origin for the \
+             first), in {}, but its start window is {}; observations are laid back to back from \
+             the origin",
+            crate::time::PlanInterval(from),
+            crate::time::PlanInterval(start)
+        ));
+    }
+    // `x + y <= z`, false when the sum is undefined or beyond the finite range.
+    let le = |x: Bound, y: Bound, z: Bound| x.checked_add(y).is_some_and(|s| s <= z);
+    let ge = |x: Bound, y: Bound, z: Bound| x.checked_add(y).is_some_and(|s| s >= z);
+    // Every end in the window is at least `l` and at most `u` after every possible start.
+    if le(from.ub, duration.lb, end.lb) && ge(from.lb, duration.ub, end.ub) {
+        return Ok(Some(ObservationLink::FromOrigin(end)));
+    }
+    // Every start plus every duration lands inside the window.
+    if ge(from.lb, duration.lb, end.lb) && le(from.ub, duration.ub, end.ub) {
+        return Ok(Some(ObservationLink::FromStart(duration)));
+    }
+    Err(format!(
+        "nature ends it in its end window {} and {} after its start, which lies in {}; both \
+         bind nature's choice, and no single contingent link states both (make the window cover \
+         every start plus every duration, or the duration cover every end from every start)",
+        crate::time::PlanInterval(end),
+        crate::time::PlanInterval(duration),
+        crate::time::PlanInterval(from)
+    ))
+}
+
+/// A parameter value as the problem writes it.
+fn show_param(d: &Domain, v: MParam) -> String {
+    match v {
+        MParam::Number(n) => n.to_string(),
+        MParam::Symbol(s) => d
+            .symbols
+            .get(s)
+            .map_or_else(|| format!("symbol #{}", s.index()), |sy| sy.name.clone()),
     }
 }
 
@@ -496,7 +619,10 @@ impl Search<'_> {
         Ok(Some(idx))
     }
 
-    fn root(&mut self) -> Option<State> {
+    /// The root state: the problem's variables, constraints, tokens and relations. `Ok(None)`
+    /// when the problem's own constraints contradict each other (no plan exists); errors are
+    /// inputs the planner cannot handle, or a failure of the temporal library.
+    fn root(&mut self) -> Result<Option<State>, Stop> {
         let d = self.d;
         let p = self.p;
         let ntl = d.timelines.len();
@@ -513,16 +639,27 @@ impl Search<'_> {
         };
         let o = self.new_point(&mut st);
         debug_assert_eq!(o, ORIGIN);
-        // Problem variables first, so that VarId(i) is ProblemVarId(i).
+        // Problem variables first, so that VarId(i) is ProblemVarId(i). Nothing is posted yet,
+        // so a binding fails only when it lies outside its type: a malformed problem (the
+        // front end reports it), not an answer about plans.
         for v in p.vars.iter() {
             let id = st.params.new_var(d, v.ty);
             if let Some(b) = v.binding {
-                st.params.assign(id, b).ok()?;
+                if st.params.assign(id, b).is_err() {
+                    return Err(Stop::Error(PlanningError::Binding {
+                        var: v.name.clone(),
+                        value: show_param(d, b),
+                        ty: d.param_types[v.ty].name.clone(),
+                    }));
+                }
             }
         }
+        // Contradictory problem constraints are a true "no plan".
         for c in &p.constraints {
             let c = map_constraint(c, |v| VarId(v.0));
-            st.params.post(c).ok()?;
+            if st.params.post(c).is_err() {
+                return Ok(None);
+            }
         }
         let shift = |i: Interval| -> Interval {
             let sh = |b: Bound| match b {
@@ -534,10 +671,10 @@ impl Search<'_> {
                 ub: sh(i.ub),
             }
         };
-        // Observations: chained per external timeline in order of their start windows.
         let mut obs: Vec<Vec<usize>> = vec![Vec::new(); ntl];
+        let mut obs_link: Vec<usize> = vec![usize::MAX; p.tokens.len()];
         let mut places: Vec<u32> = Vec::new();
-        for (pid, pt) in p.tokens.iter_enumerated() {
+        for pt in p.tokens.iter() {
             let args: Args = pt.args.iter().map(|a| VarId(a.0)).collect();
             let role = match pt.kind {
                 TokenKind::Fact => TokenRole::Fact,
@@ -549,47 +686,41 @@ impl Search<'_> {
             } else {
                 role
             };
-            let idx = self
-                .new_token(&mut st, pt.timeline, pt.value, Some(args), role, None)
-                .ok()??;
+            let Some(idx) =
+                self.new_token(&mut st, pt.timeline, pt.value, Some(args), role, None)?
+            else {
+                return Ok(None);
+            };
             st.toks[idx as usize].label = Some(Rc::from(pt.label.as_str()));
-            let (s, e) = (st.toks[idx as usize].start, st.toks[idx as usize].end);
-            let v = &d.values[pt.value];
             if role == TokenRole::Observation {
-                self.contingents.push((ORIGIN, e, shift(pt.window.end)));
-                let w = shift(pt.window.end);
-                let sc = match w.ub {
-                    Bound::Finite(u) => Interval {
-                        lb: Bound::Finite(u),
-                        ub: Bound::Finite(u),
-                    },
-                    _ => w,
-                };
-                if !self.stn_post(ORIGIN, e, sc).ok()? {
-                    return None;
-                }
+                // Its link is known once its timeline's observations are ordered (below); the
+                // slot keeps the plan's links in token order.
+                let e = st.toks[idx as usize].end;
+                obs_link[idx as usize] = self.contingents.len();
+                self.contingents.push((ORIGIN, e, Interval::ANY));
                 obs[pt.timeline.index()].push(idx as usize);
-                let _ = pid;
                 continue;
             }
-            if !self.require(ORIGIN, s, shift(pt.window.start)).ok()?
-                || !self.require(ORIGIN, e, shift(pt.window.end)).ok()?
+            let (s, e) = (st.toks[idx as usize].start, st.toks[idx as usize].end);
+            let v = &d.values[pt.value];
+            if !self.require(ORIGIN, s, shift(pt.window.start))?
+                || !self.require(ORIGIN, e, shift(pt.window.end))?
             {
-                return None;
+                return Ok(None);
             }
             if v.controllability == MCtl::Uncontrollable && role == TokenRole::Fact {
                 // The problem states what nature does for this token: narrow its contingent link.
-                let c = self
-                    .contingents
-                    .iter_mut()
-                    .rev()
-                    .find(|c| c.1 == e)
-                    .expect("contingent of a new uncontrollable token");
+                let Some(c) = self.contingents.iter_mut().rev().find(|c| c.1 == e) else {
+                    return Err(Stop::Error(PlanningError::Internal(format!(
+                        "fact {} of an uncontrollable value has no contingent link",
+                        pt.label
+                    ))));
+                };
                 c.2 = c.2.intersect(&pt.window.duration);
             } else if !pt.window.duration.includes(&v.duration)
-                && !self.require(s, e, pt.window.duration).ok()?
+                && !self.require(s, e, pt.window.duration)?
             {
-                return None;
+                return Ok(None);
             }
             places.push(idx);
         }
@@ -606,39 +737,73 @@ impl Search<'_> {
             if list.is_empty() {
                 continue;
             }
-            list.sort_by_key(|&i| {
-                let pt = p
-                    .tokens
+            let problem_token = |i: usize| {
+                p.tokens
                     .iter()
                     .find(|pt| Some(pt.label.as_str()) == st.toks[i].label.as_deref())
-                    .expect("observation token");
-                (pt.window.start.lb, pt.window.end.lb)
-            });
-            let list = list.clone();
-            if let Some(&first) = list.first() {
-                let s = st.toks[first].start;
-                if !self
-                    .require(
-                        ORIGIN,
-                        s,
-                        Interval {
-                            lb: Bound::ZERO,
-                            ub: Bound::ZERO,
-                        },
-                    )
-                    .ok()?
-                {
-                    return None;
-                }
+            };
+            let mut keyed = Vec::with_capacity(list.len());
+            for &i in list.iter() {
+                let Some(pt) = problem_token(i) else {
+                    return Err(Stop::Error(PlanningError::Internal(
+                        "an observation token without its problem token".into(),
+                    )));
+                };
+                keyed.push(((pt.window.start.lb, pt.window.end.lb), i, pt));
             }
-            for w in list.windows(2) {
-                let (a, b) = (st.toks[w[0]].end, st.toks[w[1]].start);
-                st.uf[b as usize] = a;
-                if !self.stn_post(a, b, Interval::ZERO).ok()? {
-                    return None;
-                }
+            keyed.sort_by_key(|k| k.0);
+            *list = keyed.iter().map(|k| k.1).collect();
+            let first = st.toks[list[0]].start;
+            if !self.require(ORIGIN, first, Interval::ZERO)? {
+                return Ok(None);
             }
-            for &i in &list {
+            // Nature's range of the current boundary (the origin first), from its links only.
+            let mut range = Interval::ZERO;
+            let mut prev: Option<&domain_lang::model::ProblemToken> = None;
+            for (k, &(_, i, pt)) in keyed.iter().enumerate() {
+                let (s, e) = (st.toks[i].start, st.toks[i].end);
+                if k > 0 {
+                    let a = st.toks[keyed[k - 1].1].end;
+                    st.uf[s as usize] = a;
+                    if !self.stn_post(a, s, Interval::ZERO)? {
+                        return Ok(None);
+                    }
+                }
+                let duration = d.values[pt.value].duration.intersect(&pt.window.duration);
+                let link = observation_link(
+                    range,
+                    shift(pt.window.start),
+                    shift(pt.window.end),
+                    duration,
+                )
+                .map_err(|why| {
+                    Stop::Error(PlanningError::ObservationLayout {
+                        label: pt.label.clone(),
+                        after: prev.map(|q| q.label.clone()),
+                        why,
+                    })
+                })?;
+                let Some(link) = link else {
+                    return Ok(None);
+                };
+                let (from, bounds) = match link {
+                    ObservationLink::FromOrigin(b) => (ORIGIN, b),
+                    ObservationLink::FromStart(b) => (s, b),
+                };
+                self.contingents[obs_link[i]] = (from, e, bounds);
+                if !self.stn_post(from, e, latest(bounds))? {
+                    return Ok(None);
+                }
+                range = match link {
+                    ObservationLink::FromOrigin(b) => b,
+                    ObservationLink::FromStart(b) => Interval {
+                        lb: range.lb.checked_add(b.lb).unwrap_or(Bound::NegInf),
+                        ub: range.ub.checked_add(b.ub).unwrap_or(Bound::PosInf),
+                    },
+                };
+                prev = Some(pt);
+            }
+            for &i in list.iter() {
                 st.toks[i].placed = true;
             }
             st.seq[tl] = Rc::new(list.iter().map(|&i| i as u32).collect());
@@ -658,8 +823,8 @@ impl Search<'_> {
                 bounds: t.bounds,
                 reason: Rc::clone(&self.problem_reason),
             });
-            if !self.require(x, y, t.bounds).ok()? {
-                return None;
+            if !self.require(x, y, t.bounds)? {
+                return Ok(None);
             }
         }
         // External timelines with no observation are left empty; they are nature's.
@@ -669,7 +834,7 @@ impl Search<'_> {
                 st.end_closed[tl.index()] = true;
             }
         }
-        Some(st)
+        Ok(Some(st))
     }
 
     fn order<T>(&mut self, v: &mut [T]) {
@@ -1444,45 +1609,6 @@ impl Search<'_> {
                 bounds: b,
             });
         }
-        // Windows from the plan's own network.
-        let mut stn = Stn::new();
-        for i in 0..plan.network.time_points.len() {
-            stn.add_time_point(format!("{i}"));
-        }
-        let terr = |e: temporal::TemporalError| Stop::Error(PlanningError::Temporal(e.to_string()));
-        let mut add = |x: TimePointId, y: TimePointId, b: Interval| -> Result<(), Stop> {
-            if let Bound::Finite(u) = b.ub {
-                stn.add_constraint(temporal::TimePointId(x.0), temporal::TimePointId(y.0), u)
-                    .map_err(terr)?
-                    .map_err(|_| {
-                        Stop::Error(PlanningError::Temporal(
-                            "extracted network is inconsistent".into(),
-                        ))
-                    })?;
-            }
-            if let Bound::Finite(l) = b.lb {
-                stn.add_constraint(temporal::TimePointId(y.0), temporal::TimePointId(x.0), -l)
-                    .map_err(terr)?
-                    .map_err(|_| {
-                        Stop::Error(PlanningError::Temporal(
-                            "extracted network is inconsistent".into(),
-                        ))
-                    })?;
-            }
-            Ok(())
-        };
-        for l in &plan.network.requirements {
-            add(l.from, l.to, l.bounds)?;
-        }
-        for l in &plan.network.contingents {
-            add(l.activation, l.contingent, l.bounds)?;
-        }
-        let m = stn.minimal_network().map_err(terr)?;
-        let implied = |x: TimePointId, y: TimePointId| Interval {
-            lb: m[y.index()][x.index()].map_or(Bound::NegInf, |v| Bound::Finite(-v)),
-            ub: m[x.index()][y.index()].map_or(Bound::PosInf, Bound::Finite),
-        };
-        let o = TimePointId::ORIGIN;
         for &tl in &order {
             let tlid = TimelineId::from_index(tl);
             let dt = &d.timelines[tlid];
@@ -1513,9 +1639,10 @@ impl Search<'_> {
                     label: tok.label.as_deref().map(str::to_owned),
                     start: s,
                     end: e,
-                    start_window: shift_abs(implied(o, s), self.p.origin),
-                    end_window: shift_abs(implied(o, e), self.p.origin),
-                    duration: implied(s, e),
+                    // Set from the finished network below.
+                    start_window: Interval::ANY,
+                    end_window: Interval::ANY,
+                    duration: Interval::ANY,
                 });
             }
             plan.timelines.push(Timeline {
@@ -1542,19 +1669,9 @@ impl Search<'_> {
                 reason: r.reason.to_string(),
             });
         }
+        plan.refresh_windows()
+            .map_err(|e| Stop::Error(PlanningError::Temporal(format!("extracted network: {e}"))))?;
         Ok(plan)
-    }
-}
-
-/// Windows are stored as absolute times; the network is relative to the origin.
-fn shift_abs(i: Interval, origin: i64) -> Interval {
-    let sh = |t: Bound| match t {
-        Bound::Finite(v) => Bound::Finite(v + origin),
-        other => other,
-    };
-    Interval {
-        lb: sh(i.lb),
-        ub: sh(i.ub),
     }
 }
 

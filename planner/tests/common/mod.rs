@@ -36,3 +36,18 @@ pub fn corpus() -> Option<PathBuf> {
         panic!("{msg}; set KEEN_ALLOW_NO_CORPUS=1 to skip corpus tests");
     }
 }
+
+/// `planner/tests/data/observations/<ddl>` with `<pdl>`, lowered (see the README there).
+pub fn observation_model(
+    ddl: &str,
+    pdl: &str,
+) -> (domain_lang::model::Domain, domain_lang::model::Problem) {
+    let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/data/observations");
+    let read = |f: &str| {
+        std::fs::read_to_string(dir.join(f))
+            .unwrap_or_else(|e| panic!("{}: {e}", dir.join(f).display()))
+    };
+    let (d, p) = domain_lang::lower::load(&read(ddl), Some(&read(pdl)))
+        .unwrap_or_else(|e| panic!("{ddl} {pdl}: {e:?}"));
+    (d, p.expect("the .pdl holds a problem"))
+}
