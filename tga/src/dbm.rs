@@ -8,8 +8,24 @@
 //!
 //! Clocks are non-negative: every constructor yields `x_i ≥ 0`, and no operation leaves that
 //! region.
+//!
+//! # Overflow
+//!
+//! Finite entries stay within `±MAX_DIFFERENCE` (see [`crate::bound`] for why the sums below
+//! cannot wrap). A closure that would store an entry outside that range, or a constraint whose
+//! bound is outside it, puts the zone into its *overflow* state ([`Dbm::overflowed`]) instead:
+//! the true zone is not representable. That state is sticky and absorbing, so that no caller
+//! can lose it by accident: an overflowed zone is not empty, every operation on it leaves it
+//! overflowed, every operation with it as an operand that could depend on its points gives an
+//! overflowed result (or `true` for `intersects`, `false` for inclusion), and a federation
+//! keeps it. The symbolic semantics and the game solver check their zones for it and report
+//! an error; its entries mean nothing.
 
 use crate::bound::{Bound, ConstantOutOfRange};
+
+/// Entry `(0, 0)` of a zone in the overflow state: never `(∞, <)` otherwise (the diagonal of a
+/// canonical or empty DBM is at most `(0, ≤)`).
+const OVERFLOW: Bound = Bound::INF;
 use std::fmt;
 
 /// A zone: a convex set of clock valuations given by difference constraints, kept canonical.
@@ -41,7 +57,8 @@ impl Dbm {
     }
 
     /// Builds a DBM from raw entries (row-major, `dim × dim`), closing it. Entries are
-    /// tightened with `x_i ≥ 0` and a zero diagonal, so any matrix gives a valid zone.
+    /// tightened with `x_i ≥ 0` and a zero diagonal, so any matrix gives a valid zone (in the
+    /// overflow state when an entry, or its closure, is out of range).
     pub fn from_entries(dim: usize, entries: &[Bound]) -> Dbm {
         assert_eq!(entries.len(), dim * dim, "entries must be dim × dim");
         let mut d = Dbm {
@@ -53,7 +70,11 @@ impl Dbm {
             d.m[ii] = d.m[ii].min(Bound::LE_ZERO);
             d.m[i] = d.m[i].min(Bound::LE_ZERO);
         }
-        d.close();
+        if d.m.iter().all(|b| b.in_range()) {
+            d.close();
+        } else {
+            d.mark_overflow();
+        }
         d
     }
 
@@ -73,18 +94,45 @@ impl Dbm {
         &self.m
     }
 
-    /// True when no valuation satisfies the constraints.
+    /// True when no valuation satisfies the constraints (never in the overflow state).
     #[inline]
     pub fn is_empty(&self) -> bool {
         self.m[0] < Bound::LE_ZERO
+    }
+
+    /// True when an operation left the supported range: the zone is unknown (module docs).
+    #[inline]
+    pub fn overflowed(&self) -> bool {
+        self.m[0] == OVERFLOW
+    }
+
+    /// Neither empty nor overflowed: a canonical zone with points.
+    #[inline]
+    fn is_proper(&self) -> bool {
+        self.m[0] == Bound::LE_ZERO
     }
 
     fn mark_empty(&mut self) {
         self.m[0] = Bound::LT_ZERO;
     }
 
+    fn mark_overflow(&mut self) {
+        self.m[0] = OVERFLOW;
+    }
+
+    /// This zone in the overflow state.
+    fn overflow_of(&self) -> Dbm {
+        let mut d = self.clone();
+        d.mark_overflow();
+        d
+    }
+
     /// Floyd–Warshall closure; returns false (and marks the DBM empty) on a negative cycle.
+    /// An out-of-range entry puts the zone into the overflow state (true is returned).
     pub fn close(&mut self) -> bool {
+        if self.overflowed() {
+            return true;
+        }
         let n = self.dim;
         let m = &mut self.m;
         for k in 0..n {
@@ -93,11 +141,18 @@ impl Dbm {
                 if dik.is_inf() || i == k {
                     continue;
                 }
+                // Both terms in range: the sum is exact (crate::bound). The stored minimum is
+                // out of range only if the sum is; checking it after the row keeps the loop
+                // free of branches.
+                let mut out = false;
                 for j in 0..n {
-                    let s = dik.add(m[k * n + j]);
-                    if s < m[i * n + j] {
-                        m[i * n + j] = s;
-                    }
+                    let s = dik.add(m[k * n + j]).min(m[i * n + j]);
+                    m[i * n + j] = s;
+                    out |= !s.in_range();
+                }
+                if out {
+                    self.mark_overflow();
+                    return true;
                 }
             }
             // Stop at the first negative cycle: values along it only keep decreasing.
@@ -119,25 +174,35 @@ impl Dbm {
             if dki.is_inf() {
                 continue;
             }
+            // Three in-range terms: still exact (crate::bound).
             let via = dki.add(dij);
+            let mut out = false;
             for l in 0..n {
-                let s = via.add(self.m[j * n + l]);
-                if s < self.m[k * n + l] {
-                    self.m[k * n + l] = s;
-                }
+                let s = via.add(self.m[j * n + l]).min(self.m[k * n + l]);
+                self.m[k * n + l] = s;
+                out |= !s.in_range();
+            }
+            if out {
+                self.mark_overflow();
+                return;
             }
         }
     }
 
-    /// True when the zone has a point with `x_i − x_j ≺ b`.
+    /// True when the zone has a point with `x_i − x_j ≺ b` (or is overflowed).
     pub fn satisfies(&self, i: usize, j: usize, b: Bound) -> bool {
-        !self.is_empty() && b.add(self.get(j, i)) >= Bound::LE_ZERO
+        self.overflowed() || (!self.is_empty() && b.add(self.get(j, i)) >= Bound::LE_ZERO)
     }
 
-    /// Intersects with `x_i − x_j ≺ b`; returns false when the result is empty.
+    /// Intersects with `x_i − x_j ≺ b`; returns false when the result is empty. A bound out of
+    /// range (a sum made by the caller) gives the overflow state.
     pub fn constrain(&mut self, i: usize, j: usize, b: Bound) -> bool {
-        if self.is_empty() {
-            return false;
+        if !self.is_proper() {
+            return !self.is_empty();
+        }
+        if !b.in_range() {
+            self.mark_overflow();
+            return true;
         }
         let n = self.dim;
         if b >= self.m[i * n + j] {
@@ -161,6 +226,10 @@ impl Dbm {
         if other.is_empty() {
             self.mark_empty();
             return false;
+        }
+        if self.overflowed() || other.overflowed() {
+            self.mark_overflow();
+            return true;
         }
         let n = self.dim;
         // Few tightened entries (a guard, an invariant): one incremental closure each, O(n²),
@@ -197,6 +266,9 @@ impl Dbm {
         if self.is_empty() || other.is_empty() {
             return false;
         }
+        if self.overflowed() || other.overflowed() {
+            return true;
+        }
         // Both canonical: a negative two-edge cycle `i → j → i` mixing the two matrices proves
         // the intersection empty, cheaply. It is not the only way (longer mixed cycles), so
         // without one the intersection is computed.
@@ -216,7 +288,7 @@ impl Dbm {
         if self.is_empty() {
             return true;
         }
-        if other.is_empty() {
+        if other.is_empty() || self.overflowed() || other.overflowed() {
             return false;
         }
         self.m.iter().zip(other.m.iter()).all(|(a, b)| a <= b)
@@ -232,6 +304,9 @@ impl Dbm {
         if other.is_empty() {
             return self.clone();
         }
+        if self.overflowed() || other.overflowed() {
+            return self.overflow_of();
+        }
         let mut out = self.clone();
         for (a, b) in out.m.iter_mut().zip(other.m.iter()) {
             *a = (*a).max(*b);
@@ -241,7 +316,7 @@ impl Dbm {
 
     /// Delay: `{v + d | v ∈ Z, d ≥ 0}` (drops the upper bounds).
     pub fn up(&mut self) {
-        if self.is_empty() {
+        if !self.is_proper() {
             return;
         }
         let n = self.dim;
@@ -252,7 +327,7 @@ impl Dbm {
 
     /// Past: `{v | ∃d ≥ 0. v + d ∈ Z}` intersected with `x ≥ 0`.
     pub fn down(&mut self) {
-        if self.is_empty() {
+        if !self.is_proper() {
             return;
         }
         let n = self.dim;
@@ -274,7 +349,7 @@ impl Dbm {
         }
         let pos = Bound::le(c)?;
         let neg = Bound::le(-c)?;
-        if self.is_empty() {
+        if !self.is_proper() {
             return Ok(());
         }
         let n = self.dim;
@@ -282,6 +357,8 @@ impl Dbm {
             if j == x {
                 continue;
             }
+            // In range without a check: `d_0j ∈ [−MAX_DIFFERENCE, 0]` and `d_j0 ≥ 0` give
+            // `c + d_0j ∈ [−MAX_DIFFERENCE, c]` and `d_j0 − c ∈ [−c, MAX_DIFFERENCE]`.
             self.m[x * n + j] = pos.add(self.m[j]);
             self.m[j * n + x] = self.m[j * n].add(neg);
         }
@@ -296,7 +373,7 @@ impl Dbm {
     /// Removes every constraint on clock `x` (except `x ≥ 0`).
     pub fn free(&mut self, x: usize) {
         assert!(x >= 1 && x < self.dim, "clock {x} out of range");
-        if self.is_empty() {
+        if !self.is_proper() {
             return;
         }
         let n = self.dim;
@@ -314,7 +391,7 @@ impl Dbm {
     pub fn contains_scaled(&self, nums: &[i64], den: i64) -> bool {
         assert_eq!(nums.len(), self.dim, "point dimension mismatch");
         assert!(den > 0, "denominator must be positive");
-        if self.is_empty() || nums[0] != 0 || nums.iter().any(|&v| v < 0) {
+        if !self.is_proper() || nums[0] != 0 || nums.iter().any(|&v| v < 0) {
             return false;
         }
         let n = self.dim;
@@ -346,7 +423,7 @@ impl Dbm {
             lower.len() == n && upper.len() == n,
             "bound vector length mismatch"
         );
-        if self.is_empty() {
+        if !self.is_proper() {
             return;
         }
         // `None` stands for −∞ (never compared).
@@ -421,16 +498,20 @@ impl Dbm {
     }
 
     /// The zone with every constant multiplied by `factor > 0` (clock values in units of
-    /// `1/factor`); `None` if a constant leaves the supported range.
+    /// `1/factor`); `None` if a constant leaves the supported range (or the zone is
+    /// overflowed).
     pub fn scaled(&self, factor: i64) -> Option<Dbm> {
         assert!(factor > 0, "scale factor must be positive");
+        if self.overflowed() {
+            return None;
+        }
         let mut out = self.clone();
         if self.is_empty() {
             return Some(out);
         }
         for b in out.m.iter_mut() {
             if let Some(c) = b.constant() {
-                *b = Bound::new(c.checked_mul(factor)?, b.is_strict()).ok()?;
+                *b = Bound::difference(c.checked_mul(factor)?, b.is_strict())?;
             }
         }
         Some(out)
@@ -440,25 +521,25 @@ impl Dbm {
     /// tightened to the next integer, then each clock in turn is fixed to its smallest value,
     /// which keeps a non-strict integer DBM non-empty.
     pub fn integer_point(&self) -> Option<Vec<i64>> {
-        if self.is_empty() {
+        if !self.is_proper() {
             return None;
         }
         let mut z = self.clone();
         for b in z.m.iter_mut() {
             if let Some(c) = b.constant() {
                 if b.is_strict() {
-                    *b = Bound::le(c - 1).ok()?;
+                    *b = Bound::difference(c - 1, false)?;
                 }
             }
         }
-        if !z.close() {
+        if !z.close() || z.overflowed() {
             return None;
         }
         let mut point = vec![0i64; self.dim];
         for k in 1..self.dim {
             let v = -z.get(0, k).constant().expect("lower bounds are finite");
             point[k] = v;
-            let ok = z.constrain(k, 0, Bound::le(v).ok()?);
+            let ok = z.constrain(k, 0, Bound::difference(v, false)?);
             debug_assert!(
                 ok,
                 "fixing a clock to its lower bound keeps the zone non-empty"
@@ -471,11 +552,15 @@ impl Dbm {
     /// `x ≥ 0`, is the zone (Larsen, Larsson, Pettersson, Yi 1997): clocks tied by zero
     /// cycles (`d_ij + d_ji = 0`) form classes, each kept as one cycle of equalities; between
     /// class representatives an edge is kept unless a path through a third representative is as
-    /// tight. Empty for the universe; for an empty zone, one contradictory constraint.
+    /// tight. Empty for the universe; for an empty zone, one contradictory constraint; for an
+    /// overflowed zone (which no constraints describe), none either: check it first.
     pub fn minimal_constraints(&self) -> Vec<(usize, usize, Bound)> {
         let n = self.dim;
         if self.is_empty() {
             return vec![(0, 0, Bound::LT_ZERO)];
+        }
+        if self.overflowed() {
+            return Vec::new();
         }
         let mut class = vec![usize::MAX; n];
         let mut reps = Vec::new();
@@ -531,7 +616,13 @@ impl Dbm {
         if self.is_empty() {
             return Vec::new();
         }
-        if other.is_empty() || !self.intersects(other) {
+        if other.is_empty() {
+            return vec![self.clone()];
+        }
+        if self.overflowed() || other.overflowed() {
+            return vec![self.overflow_of()];
+        }
+        if !self.intersects(other) {
             return vec![self.clone()];
         }
         if self.is_subset_of(other) {
@@ -575,6 +666,9 @@ impl Dbm {
     fn render(&self, name: &dyn Fn(usize) -> String, and: &str) -> String {
         if self.is_empty() {
             return "false".to_string();
+        }
+        if self.overflowed() {
+            return "overflow".to_string();
         }
         let mut parts = Vec::new();
         for (i, j, b) in self.minimal_constraints() {
@@ -656,8 +750,10 @@ mod tests {
         let p = z.scaled(3).unwrap().integer_point().unwrap();
         assert_eq!(p, vec![0, 2, 1]);
         assert!(z.contains_scaled(&p, 3));
-        assert!(Dbm::universe(2).scaled(1 << 40).is_some());
-        assert!(z.scaled(1 << 40).is_none());
+        assert!(Dbm::universe(2).scaled(1 << 62).is_some());
+        // Constants up to 1 scale to 2^60 and no further.
+        assert!(z.scaled(crate::bound::MAX_DIFFERENCE).is_some());
+        assert!(z.scaled(crate::bound::MAX_DIFFERENCE + 1).is_none());
     }
 
     #[test]

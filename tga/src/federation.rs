@@ -30,6 +30,9 @@
 //! Bad zones disjoint from `g↓` are skipped: every path into `g` stays in `g↓`.
 //!
 //! With `B = ∅` it is the plain timed predecessor `G↓`.
+//!
+//! A zone in the overflow state (see [`crate::dbm`]) is kept by every operation, and taints
+//! every result computed from it: check [`Federation::overflowed`] before trusting a set.
 
 use crate::bound::ConstantOutOfRange;
 use crate::dbm::Dbm;
@@ -80,6 +83,12 @@ impl Federation {
     /// True when the set is empty (every stored zone is non-empty).
     pub fn is_empty(&self) -> bool {
         self.zones.is_empty()
+    }
+
+    /// True when some zone is overflowed ([`Dbm::overflowed`]): the set is unknown. Every
+    /// operation keeps such a zone, and every zone computed from one is overflowed too.
+    pub fn overflowed(&self) -> bool {
+        self.zones.iter().any(Dbm::overflowed)
     }
 
     /// Adds a zone, skipping it when an existing zone contains it and dropping the existing

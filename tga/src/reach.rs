@@ -516,6 +516,15 @@ pub fn solve(req: &SolveRequest) -> Result<SolveOutput, SolveError> {
                 }
                 results.push(j);
             }
+            Err(ReachError::Symbolic(e)) if e.is_range_limit() => {
+                // A valid model beyond the numeric range: unknown within limits, like a
+                // state limit, with the reason.
+                worst(3);
+                let limit = e.to_string();
+                text.push_str(&format!("{q}: unknown ({limit})\n"));
+                results
+                    .push(serde_json::json!({ "query": q, "result": "unknown", "limit": limit }));
+            }
             Err(e) => {
                 worst(2);
                 text.push_str(&format!("{q}: error: {e}\n"));

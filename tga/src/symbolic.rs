@@ -15,7 +15,7 @@
 //! model has diagonal clock constraints, for which both are unsound (exploration then relies on
 //! the state limits).
 
-use crate::bound::{Bound, ConstantOutOfRange};
+use crate::bound::{Bound, ConstantOutOfRange, DifferenceOverflow};
 use crate::dbm::Dbm;
 use crate::federation::Federation;
 use crate::model::{
@@ -49,6 +49,29 @@ pub enum SymbolicError {
     Eval(#[from] EvalError),
     #[error("{0}")]
     Constant(#[from] ConstantOutOfRange),
+    /// A zone outgrew the DBM's range: the state is unknown, never dropped.
+    #[error("{0}")]
+    Overflow(#[from] DifferenceOverflow),
+}
+
+impl SymbolicError {
+    /// True for the errors of the supported numeric range (a constant or a clock difference
+    /// too large): the model is valid, the answer is unknown within this tool's limits.
+    pub fn is_range_limit(&self) -> bool {
+        matches!(
+            self,
+            SymbolicError::Constant(_) | SymbolicError::Overflow(_)
+        )
+    }
+}
+
+/// `Err` naming `at` when a zone or federation is overflowed.
+fn in_range(overflowed: bool, at: impl FnOnce() -> String) -> Result<(), SymbolicError> {
+    if overflowed {
+        Err(DifferenceOverflow { at: at() }.into())
+    } else {
+        Ok(())
+    }
 }
 
 /// The symbolic transition relation of one network with one extrapolation.
@@ -275,6 +298,9 @@ impl<'n> Semantics<'n> {
         if extrapolate {
             self.extrapolate(&d, &mut z);
         }
+        in_range(z.overflowed(), || {
+            format!("the initial state {}", self.net.describe_state(&d))
+        })?;
         Ok(Some(SymbolicState {
             discrete: d,
             zone: z,
@@ -313,6 +339,14 @@ impl<'n> Semantics<'n> {
         if extrapolate {
             self.extrapolate(&next, &mut z);
         }
+        // Overflow is absorbing: the guarded and entry zones overflowed only if `z` did.
+        in_range(z.overflowed(), || {
+            format!(
+                "{} from {}",
+                self.net.describe(t),
+                self.net.describe_state(&s.discrete)
+            )
+        })?;
         Ok(Some(Step {
             guarded,
             assigns: assigns.to_vec(),
@@ -373,7 +407,11 @@ impl<'n> Semantics<'n> {
         } else {
             enabled
         };
-        Ok(Federation::from_dbm(s.zone.clone()).subtract(&live))
+        let dead = Federation::from_dbm(s.zone.clone()).subtract(&live);
+        in_range(dead.overflowed(), || {
+            format!("the deadlocks of {}", self.net.describe_state(&s.discrete))
+        })?;
+        Ok(dead)
     }
 
     /// The valuations of `s` satisfying the state formula `f`.
@@ -419,6 +457,9 @@ impl<'n> Semantics<'n> {
             }
             out.union_with(&part);
         }
+        in_range(out.overflowed(), || {
+            format!("the formula in {}", self.net.describe_state(&s.discrete))
+        })?;
         Ok(out)
     }
 }
@@ -513,7 +554,7 @@ fn pick(zone: &Dbm, den: i64, extra: &[(usize, usize, i64)]) -> Option<Point> {
         let mut z = zone.scaled(d)?;
         let mut ok = true;
         for &(i, j, c) in extra {
-            if !z.constrain(i, j, Bound::le(c.checked_mul(m)?).ok()?) {
+            if !z.constrain(i, j, Bound::difference(c.checked_mul(m)?, false)?) {
                 ok = false;
                 break;
             }

@@ -2,7 +2,7 @@
 //! `(q, Z)` with `Z` delay-closed within the invariant and max-bounds extrapolated.
 
 use super::solver::{Cover, Exploration, Extrapolation};
-use super::GameError;
+use super::{in_range, GameError};
 use crate::bound::Bound;
 use crate::dbm::Dbm;
 use crate::federation::Federation;
@@ -255,6 +255,11 @@ impl<'n> Arena<'n> {
                     && (0..net.processes.len()).all(|p| !self.active[p][s.locs[p].index()][x])
             })
             .collect();
+        let overflowed = guards.iter().any(Dbm::overflowed)
+            || invariant.overflowed()
+            || goal.overflowed()
+            || avoid.overflowed();
+        in_range(overflowed, || net.describe_state(&s))?;
         let mut settled = goal.clone();
         settled.union_with(&avoid);
         let id = DiscreteId(self.discretes.len() as u32);
@@ -318,14 +323,19 @@ impl<'n> Arena<'n> {
     }
 
     /// Delay closure within the invariant, extrapolation, and interning: returns the closed
-    /// zone and the new symbolic state, if the zone was not covered by explored ones.
-    fn intern(&mut self, d: DiscreteId, mut z: Dbm) -> Option<(Dbm, Option<StateId>)> {
+    /// zone and the new symbolic state, if the zone was not covered by explored ones; an error
+    /// when a zone overflowed.
+    fn intern(
+        &mut self,
+        d: DiscreteId,
+        mut z: Dbm,
+    ) -> Result<Option<(Dbm, Option<StateId>)>, GameError> {
         let info = &self.discretes[d.0 as usize];
         for &x in &info.inactive {
             z.free(x);
         }
         if !z.intersect(&info.invariant) {
-            return None;
+            return Ok(None);
         }
         if info.delay {
             z.up();
@@ -337,8 +347,10 @@ impl<'n> Arena<'n> {
         z.intersect(&info.invariant);
         // Inclusion: values are per discrete state and exact on every valuation of every
         // explored zone, so a zone inside their union needs no state of its own.
+        let at = |a: &Arena| a.net.describe_state(&a.discretes[d.0 as usize].state);
+        in_range(z.overflowed(), || at(self))?;
         if self.covered[d.0 as usize].contains_dbm(&z) {
-            return Some((z, None));
+            return Ok(Some((z, None)));
         }
         let id = StateId(self.states.len() as u32);
         let mut zone = z.clone();
@@ -354,6 +366,7 @@ impl<'n> Arena<'n> {
                 }
                 self.extrapolate(&mut zone);
                 zone.intersect(&self.discretes[d.0 as usize].invariant);
+                in_range(zone.overflowed(), || at(self))?;
             }
             self.covered[d.0 as usize] = Federation::from_dbm(zone.clone());
             for &t in &self.by_discrete[d.0 as usize] {
@@ -370,7 +383,7 @@ impl<'n> Arena<'n> {
             superseded: false,
         });
         self.by_discrete[d.0 as usize].push(id);
-        Some((z, Some(id)))
+        Ok(Some((z, Some(id))))
     }
 
     /// The initial symbolic state (all clocks 0), or `None` if the initial invariant fails.
@@ -380,7 +393,7 @@ impl<'n> Arena<'n> {
             return Ok(None);
         }
         let d = self.discrete(s)?;
-        Ok(self.intern(d, Dbm::zero(self.dim)).and_then(|(_, id)| id))
+        Ok(self.intern(d, Dbm::zero(self.dim))?.and_then(|(_, id)| id))
     }
 
     /// Computes the moves of `s`; returns the newly discovered states.
@@ -423,7 +436,7 @@ impl<'n> Arena<'n> {
                 z.assign(x, c)?;
             }
             let nd = self.discrete(next)?;
-            let Some((image, new)) = self.intern(nd, z) else {
+            let Some((image, new)) = self.intern(nd, z)? else {
                 continue;
             };
             fresh.extend(new);

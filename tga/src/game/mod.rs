@@ -131,4 +131,24 @@ pub enum GameError {
     Unsupported(String),
     #[error("clock constant out of range: {0}")]
     Constant(#[from] crate::bound::ConstantOutOfRange),
+    /// A zone outgrew the DBM's range: the game is unknown, never decided on a wrong zone.
+    #[error("{0}")]
+    Overflow(#[from] crate::bound::DifferenceOverflow),
+}
+
+impl GameError {
+    /// True for the errors of the supported numeric range (a constant or a clock difference
+    /// too large): the model is valid, the answer is unknown within this tool's limits.
+    pub fn is_range_limit(&self) -> bool {
+        matches!(self, GameError::Constant(_) | GameError::Overflow(_))
+    }
+}
+
+/// `Err` naming `at` when `overflowed`.
+pub(crate) fn in_range(overflowed: bool, at: impl FnOnce() -> String) -> Result<(), GameError> {
+    if overflowed {
+        Err(crate::bound::DifferenceOverflow { at: at() }.into())
+    } else {
+        Ok(())
+    }
 }

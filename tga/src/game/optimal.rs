@@ -11,7 +11,7 @@
 use super::arena::{Arena, Objective};
 use super::solver::{Exploration, Game, Mode, SolveOptions, Verdict};
 use super::GameError;
-use crate::bound::Bound;
+use crate::bound::{Bound, ConstantOutOfRange};
 use crate::dbm::Dbm;
 use crate::model::Network;
 use crate::query::{ControlObjective, Formula, Query};
@@ -160,7 +160,9 @@ pub fn solve_time_optimal<'n>(
     let mut hi_raw = Bound::le(hi)?.raw();
     while hi_raw - lo_raw > 1 {
         let mid = lo_raw + (hi_raw - lo_raw) / 2;
-        let g = solve_bounded(net, q, Some(Bound::from_raw(mid)), opts)?;
+        // Between two valid codes: in range.
+        let mid_bound = Bound::from_raw(mid).ok_or(ConstantOutOfRange(mid >> 1))?;
+        let g = solve_bounded(net, q, Some(mid_bound), opts)?;
         solved += 1;
         match g.verdict() {
             Verdict::Winning => {
@@ -178,7 +180,7 @@ pub fn solve_time_optimal<'n>(
             }
         }
     }
-    let b = Bound::from_raw(hi_raw);
+    let b = Bound::from_raw(hi_raw).ok_or(ConstantOutOfRange(hi_raw >> 1))?;
     let optimal = TimeBound {
         value: b.constant().unwrap_or(0),
         strict: b.is_strict(),

@@ -188,7 +188,7 @@ impl<'n> Game<'n> {
             };
             return Ok(game);
         };
-        game.discovered(s0);
+        game.discovered(s0)?;
         let d0 = game.arena.state(s0).discrete;
         let mut explore: VecDeque<StateId> = VecDeque::from([s0]);
         // Re-evaluations go latest-discovered first: in breadth-first order that is roughly
@@ -256,7 +256,7 @@ impl<'n> Game<'n> {
             }
             game.stats.explored += 1;
             for t in game.arena.explore(s)? {
-                game.discovered(t);
+                game.discovered(t)?;
                 game.stats.discrete_states = game.arena.discretes.len();
                 queued.push(false);
                 explore.push_back(t);
@@ -283,7 +283,7 @@ impl<'n> Game<'n> {
 
     /// A new state adds its goal valuations (reachability) or its unsafe ones to the value of
     /// its discrete state.
-    fn discovered(&mut self, s: StateId) {
+    fn discovered(&mut self, s: StateId) -> Result<(), GameError> {
         let dim = self.arena.dim;
         while self.value.len() < self.arena.discretes.len() {
             self.value.push(Federation::empty(dim));
@@ -296,6 +296,9 @@ impl<'n> Game<'n> {
             Mode::Reach => info.goal.intersect_dbm(zone),
             Mode::Safety => info.avoid.intersect_dbm(zone),
         };
+        super::in_range(v.overflowed(), || {
+            self.arena.net.describe_state(&info.state)
+        })?;
         // Whole zones, not their parts outside the value: a new zone of a discrete state often
         // contains the older ones, which it then replaces.
         if self.mode == Mode::Reach {
@@ -306,6 +309,7 @@ impl<'n> Game<'n> {
             }));
         }
         self.value[d].union_with(&v);
+        Ok(())
     }
 
     /// Whether the initial valuation (all clocks 0) is in the initial state's value.
@@ -419,6 +423,11 @@ impl<'n> Game<'n> {
                 lose
             }
         };
+        // Every set above feeds `new`, and overflow taints what it touches (crate::dbm): one
+        // check covers them.
+        super::in_range(new.overflowed(), || {
+            self.arena.net.describe_state(&info.state)
+        })?;
         let delta = new.subtract(old);
         if delta.is_empty() {
             return Ok(None);
