@@ -302,6 +302,39 @@ fn ident(s: &str) -> String {
     out
 }
 
+/// Observation delay in ticks of every point under the ε-reaction rewriting (the
+/// specification: [`planner::temporal::Semantics`]): the number of non-rigid links on the
+/// chain of contingent links that ends at the point (a rigid link's point is known as soon as
+/// its activation is, so it inherits that delay). `links` are `(activation, contingent,
+/// rigid)`; `None` when they name a point `>= n` or form a cycle. The game and the strategy
+/// controller's executive read the same delays from here.
+pub(crate) fn observation_delays(
+    n: usize,
+    links: impl IntoIterator<Item = (usize, usize, bool)>,
+) -> Option<Vec<i64>> {
+    let mut link_of = vec![None; n];
+    for (a, c, rigid) in links {
+        if a >= n {
+            return None;
+        }
+        *link_of.get_mut(c)? = Some((a, rigid));
+    }
+    (0..n)
+        .map(|p| {
+            let (mut d, mut z, mut steps) = (0i64, p, 0usize);
+            while let Some((a, rigid)) = link_of[z] {
+                d += i64::from(!rigid);
+                z = a;
+                steps += 1;
+                if steps > n {
+                    return None;
+                }
+            }
+            Some(d)
+        })
+        .collect()
+}
+
 fn scale(v: i64, k: i64, shift: i64) -> Result<i64, EncodeError> {
     v.checked_mul(k)
         .and_then(|x| x.checked_add(shift))
@@ -485,38 +518,19 @@ impl GameNet {
         .with_semantics(semantics)
     }
 
-    /// Applies the ε-reaction rewriting for [`Semantics::Standard`] (module docs).
+    /// Applies the ε-reaction rewriting for [`Semantics::Standard`] (module docs), then splits
+    /// the lanes where it lets a point run before its lane predecessor's observation.
     fn with_semantics(mut self, semantics: Semantics) -> Result<GameNet, EncodeError> {
         if semantics == Semantics::InstantaneousReaction || self.ctgs.is_empty() {
             return Ok(self);
         }
         let n = self.names.len();
-        let mut ctg_of = vec![None; n];
-        for (i, c) in self.ctgs.iter().enumerate() {
-            ctg_of[c.contingent] = Some(i);
-        }
-        // depth(C) = 1 + depth(activation); contingent links form a forest.
-        let mut depth = vec![None::<i64>; n];
-        fn d(
-            p: usize,
-            ctg_of: &[Option<usize>],
-            ctgs: &[Ctg],
-            depth: &mut [Option<i64>],
-            guard: usize,
-        ) -> i64 {
-            if let Some(v) = depth[p] {
-                return v;
-            }
-            let v = match ctg_of[p] {
-                Some(i) if guard > 0 => 1 + d(ctgs[i].activation, ctg_of, ctgs, depth, guard - 1),
-                _ => 0,
-            };
-            depth[p] = Some(v);
-            v
-        }
-        let eps: Vec<i64> = (0..n)
-            .map(|p| d(p, &ctg_of, &self.ctgs, &mut depth, n))
-            .collect();
+        let links = self
+            .ctgs
+            .iter()
+            .map(|c| (c.activation, c.contingent, c.lo == c.hi));
+        let eps = observation_delays(n, links)
+            .ok_or_else(|| EncodeError::Plan("contingent links form a cycle".into()))?;
         let big_d = eps.iter().copied().max().unwrap_or(0);
         let k = 2 * big_d + 1;
         for r in &mut self.reqs {
@@ -529,6 +543,7 @@ impl GameNet {
             c.lo = scale(c.lo, k, shift)?;
             c.hi = scale(c.hi, k, shift)?;
         }
+        self.split_lanes(&eps, k)?;
         for lane in &mut self.lanes {
             if let Some(sv) = &mut lane.statevar {
                 for dur in &mut sv.duration {
@@ -541,6 +556,91 @@ impl GameNet {
         }
         self.scale = k;
         Ok(self)
+    }
+
+    /// Cuts every lane between consecutive points `P`, `Q` where the rewritten network lets
+    /// `Q` run before `P` in game time (module docs, *Semantics*): `Q` controllable, observed
+    /// earlier than `P` (`ε_Q < ε_P`), and `P' − Q' ≤ 0` not implied. The part from `Q` on
+    /// becomes a lane of its own, the token between them a requirement `Q − P ∈ [dmin, dmax]`
+    /// (its domain duration; `[0, +∞]` without a StateVar: the timeline's order), and the new
+    /// lane's StateVar starts in that token (`carried`). `eps`: observation delays in ticks,
+    /// `k` ticks per unit; the network is already rewritten, the StateVars' durations not.
+    fn split_lanes(&mut self, eps: &[i64], k: i64) -> Result<(), EncodeError> {
+        let n = self.names.len();
+        let mut contingent = vec![false; n];
+        for c in &self.ctgs {
+            contingent[c.contingent] = true;
+        }
+        let (monitored, fixed) = analysis::bounds(self);
+        // An inconsistent network loses whatever the lanes do.
+        let Some(d) = analysis::distances(n, monitored.iter().chain(&fixed).copied())? else {
+            return Ok(());
+        };
+        let mut lanes = Vec::with_capacity(self.lanes.len());
+        for lane in std::mem::take(&mut self.lanes) {
+            let cuts: Vec<usize> = (1..lane.points.len())
+                .filter(|&i| {
+                    let (p, q) = (lane.points[i - 1], lane.points[i]);
+                    !contingent[q]
+                        && Some(q) != self.origin
+                        && eps[q] < eps[p]
+                        && d.get(q, p).map_or(true, |x| x > 0)
+                })
+                .collect();
+            if cuts.is_empty() {
+                lanes.push(lane);
+                continue;
+            }
+            // Point `i` enters token `i + off` (module docs, *The model*).
+            let off = usize::from(lane.locations[0] != "init");
+            for &i in &cuts {
+                let (p, q) = (lane.points[i - 1], lane.points[i]);
+                let (lo, hi) = lane
+                    .statevar
+                    .as_ref()
+                    .and_then(|sv| sv.tokens.get(i - 1 + off).map(|&v| sv.duration[v]))
+                    .unwrap_or((0, None));
+                let shift = eps[q] - eps[p];
+                self.reqs.push(Req {
+                    from: p,
+                    to: q,
+                    lo: Some(scale(lo.max(0), k, shift)?),
+                    hi: hi.map(|h| scale(h, k, shift)).transpose()?,
+                });
+            }
+            let ends: Vec<usize> = std::iter::once(0)
+                .chain(cuts.iter().copied())
+                .chain(std::iter::once(lane.points.len()))
+                .collect();
+            for (j, w) in ends.windows(2).enumerate() {
+                let (a, b) = (w[0], w[1]);
+                let mut locations = lane.locations[a..=b].to_vec();
+                if let Some(last) = locations.last_mut() {
+                    *last = "goal".into();
+                }
+                let statevar = lane.statevar.as_ref().map(|sv| {
+                    let first = if j == 0 { 0 } else { a - 1 + off };
+                    let last = (b - 1 + off).min(sv.tokens.len().saturating_sub(1));
+                    StateVarSpec {
+                        tokens: sv.tokens[first..=last].to_vec(),
+                        carried: j > 0,
+                        ..sv.clone()
+                    }
+                });
+                lanes.push(Lane {
+                    name: if j == 0 {
+                        lane.name.clone()
+                    } else {
+                        format!("{}_s{j}", lane.name)
+                    },
+                    points: lane.points[a..b].to_vec(),
+                    locations,
+                    statevar,
+                });
+            }
+        }
+        self.lanes = lanes;
+        Ok(())
     }
 
     /// Prints the network as `.xta` with its query, with every reduction

@@ -4,7 +4,9 @@
 //! - [`Drive::Plan`]: the automaton follows a plan lane over channels `ch_<lane>_<Value>` (and
 //!   `ch_<lane>_end`), receiving in every location so that it never blocks the plan; a
 //!   succession outside the domain's `MEETS`, or leaving a value with its clock outside the
-//!   value's duration, sets `bad = 1`. A lane that continues a split timeline ([`Entry::Carried`])
+//!   value's duration, sets `bad = 1`. The edges leaving a value have that value's
+//!   controllability and exclusive guards: nature never gets to execute a controllable point
+//!   through a StateVar edge (a synchronisation is controllable only if all its edges are). A lane that continues a split timeline ([`Entry::Carried`])
 //!   starts in a location `carried` for the token begun in the lane before it: leaving it
 //!   checks the succession only (that token's duration is a requirement of the network).
 //! - [`Drive::Domain`]: the automaton moves by itself along the domain's successions, leaving
@@ -182,17 +184,40 @@ pub(crate) fn automaton(sv: &StateVarSpec, clock: &str, drive: Drive<'_>) -> Aut
         }
         Drive::Plan { lane, entry } => {
             let chan = |v: Option<usize>| channel(lane, v.map(|v| &sv.values[v][..]));
-            let succession = |edges: &mut Vec<String>, from: &str, u: usize, v: Option<usize>| {
+            // Leaving value `u` (from location `from`) for `v`. Every edge has the arrow of
+            // `u`'s controllability, and for each clock value exactly one edge is enabled: the
+            // plan's edge decides who moves, and a controllable move that breaks the domain
+            // sets `bad` instead of handing the move to nature. `timed`: check the duration.
+            let leave = |edges: &mut Vec<String>, from: &str, u: usize, v: Option<usize>, timed| {
                 let arrow = if sv.controllable[u] { "->" } else { "-u->" };
                 let target = v.map_or("done".to_string(), vname);
                 let c = chan(v);
-                if v.map_or(true, |v| sv.succ[u][v]) {
-                    edges.push(format!("{from} {arrow} {target} {{ sync {c}?; }}"));
-                } else {
+                if !v.map_or(true, |v| sv.succ[u][v]) {
                     edges.push(format!(
-                        "{from} -u-> {target} {{ sync {c}?; assign bad = 1; }}"
+                        "{from} {arrow} {target} {{ sync {c}?; assign bad = 1; }}"
+                    ));
+                    return;
+                }
+                let (dmin, dmax) = if timed { sv.duration[u] } else { (0, None) };
+                let mut ok = Vec::new();
+                if dmin > 0 {
+                    ok.push(format!("{clock} >= {dmin}"));
+                    edges.push(format!(
+                        "{from} {arrow} {target} {{ guard {clock} < {dmin}; sync {c}?; assign bad = 1; }}"
                     ));
                 }
+                if let Some(dmax) = dmax {
+                    ok.push(format!("{clock} <= {dmax}"));
+                    edges.push(format!(
+                        "{from} {arrow} {target} {{ guard {clock} > {dmax}; sync {c}?; assign bad = 1; }}"
+                    ));
+                }
+                let guard = if ok.is_empty() {
+                    String::new()
+                } else {
+                    format!(" guard {};", ok.join(" && "))
+                };
+                edges.push(format!("{from} {arrow} {target} {{{guard} sync {c}?; }}"));
             };
             let all = || (0..k).map(Some).chain(std::iter::once(None));
             locs.push("done".into());
@@ -212,28 +237,14 @@ pub(crate) fn automaton(sv: &StateVarSpec, clock: &str, drive: Drive<'_>) -> Aut
                 Entry::Carried => {
                     locs.push("carried".into());
                     for v in all() {
-                        succession(&mut edges, "carried", sv.tokens[0], v);
+                        leave(&mut edges, "carried", sv.tokens[0], v, false);
                     }
                     "carried".to_string()
                 }
             };
             for u in 0..k {
-                let (dmin, dmax) = sv.duration[u];
                 for v in all() {
-                    let target = v.map_or("done".to_string(), vname);
-                    let c = chan(v);
-                    let u_name = vname(u);
-                    succession(&mut edges, &u_name, u, v);
-                    if dmin > 0 {
-                        edges.push(format!(
-                            "{u_name} -u-> {target} {{ guard {clock} < {dmin}; sync {c}?; assign bad = 1; }}"
-                        ));
-                    }
-                    if let Some(dmax) = dmax {
-                        edges.push(format!(
-                            "{u_name} -u-> {target} {{ guard {clock} > {dmax}; sync {c}?; assign bad = 1; }}"
-                        ));
-                    }
+                    leave(&mut edges, &vname(u), u, v, true);
                 }
             }
             init

@@ -93,28 +93,17 @@ fn bad(msg: impl Into<String>) -> ControllerError {
 }
 
 /// Observation delay of every plan point under the game's ε-reaction rewriting: one tick per
-/// contingent link on its chain of activations (every link counts, as in [`crate::encode`]).
+/// non-rigid contingent link on its chain of activations (the one rule of [`crate::encode`]).
 fn depths(plan: &Plan) -> Result<Vec<i64>, ControllerError> {
-    let n = plan.network.time_points.len();
-    let mut link_of = vec![None; n];
-    for c in &plan.network.contingents {
-        *link_of
-            .get_mut(c.contingent.index())
-            .ok_or_else(|| bad("contingent link to an unknown time point"))? = Some(c.activation);
-    }
-    (0..n)
-        .map(|p| {
-            let (mut d, mut z) = (0i64, p);
-            while let Some(a) = link_of[z] {
-                d += 1;
-                z = a.index();
-                if d as usize > n {
-                    return Err(bad("cycle of contingent links"));
-                }
-            }
-            Ok(d)
-        })
-        .collect()
+    let links = plan.network.contingents.iter().map(|c| {
+        (
+            c.activation.index(),
+            c.contingent.index(),
+            c.bounds.lb == c.bounds.ub,
+        )
+    });
+    crate::encode::observation_delays(plan.network.time_points.len(), links)
+        .ok_or_else(|| bad("contingent links to unknown time points, or a cycle of them"))
 }
 
 fn holds(cs: &[ClockConstraint], clocks: &[i64]) -> bool {

@@ -1,0 +1,388 @@
+//! The plan route's game against the reduction it implements (issue #19, defects 2 and 3):
+//! every monitor fires on the move that completes the plan, and the lane automata impose
+//! nothing the ε-reaction rewriting of the network does not (specification:
+//! `planner::temporal::Semantics`).
+
+use domain_lang::model::{Domain, Problem};
+use keen::encode::{EncodeOptions, GameNet};
+use keen::vv::{validate_plan, Semantics};
+use planner::plan::Plan;
+use planner::search::{plan, Options, Outcome};
+use planner::time::Interval;
+use tga::game::{SolveOptions, Verdict};
+
+fn opts() -> SolveOptions {
+    SolveOptions {
+        max_states: 200_000,
+        timeout: None,
+    }
+}
+
+/// Lowers `ddl` / `pdl` and plans (non-DC candidates allowed); `None` when there is no plan.
+fn planned(ddl: &str, pdl: &str) -> Option<(Domain, Problem, Plan)> {
+    let (domain, problem) = domain_lang::lower::load(ddl, Some(pdl)).expect("the text lowers");
+    let problem = problem.expect("a problem");
+    let o = Options {
+        allow_non_dc: true,
+        ..Options::default()
+    };
+    match plan(&domain, &problem, &o).expect("planning runs") {
+        Outcome::Found { plan, .. } => Some((domain, problem, *plan)),
+        _ => None,
+    }
+}
+
+/// One timeline `c` of component `C` whose values are `values` (DDL `VALUE` blocks), over
+/// `[0, horizon]`, with the problem's `tokens` (lines of the problem block).
+fn one_timeline(values: &str, names: &str, horizon: i64, tokens: &str) -> (String, String) {
+    let ddl = format!(
+        "DOMAIN D {{\n TEMPORAL_MODULE temporal_module = [0, {horizon}], {horizon};\n \
+         COMP_TYPE SingletonStateVariable T ({names}) {{\n{values}\n }}\n \
+         COMPONENT C {{FLEXIBLE c(primitive)}} : T;\n}}\n"
+    );
+    let pdl = format!("PROBLEM P (DOMAIN D) {{\n{tokens}\n}}\n");
+    (ddl, pdl)
+}
+
+/// The requirement link that is the duration of token `k` of timeline 0.
+fn duration_link(plan: &mut Plan, k: usize) -> &mut planner::plan::RequirementLink {
+    let t = plan.timelines[0].tokens[k].clone();
+    plan.network
+        .requirements
+        .iter_mut()
+        .find(|r| r.from == t.start && r.to == t.end)
+        .expect("a duration link")
+}
+
+fn game(plan: &Plan, domain: &Domain, sem: Semantics) -> Verdict {
+    validate_plan(plan, domain, sem, false, &opts())
+        .expect("the plan encodes")
+        .game
+}
+
+const AB: &str = "VALUE A() [1, +INF] MEETS { B(); }\n VALUE B() [2, 3] MEETS { A(); }";
+
+/// Defect 2: the last token breaks its value's duration. The StateVar sets `bad` on the very
+/// move that completes the plan; the game must not count that play as won.
+#[test]
+fn a_broken_duration_on_the_final_move_loses() {
+    let (ddl, pdl) = one_timeline(
+        AB,
+        "A(), B()",
+        10,
+        "f0 <fact> C.c.A() AT [0, 0] [1, +INF] [1, +INF];\n g0 <goal> C.c.B() AT [0, +INF] [1, +INF] [1, +INF];",
+    );
+    let (domain, problem, mut p) = planned(&ddl, &pdl).expect("a plan");
+    assert_eq!(p.timelines[0].tokens.last().unwrap().value, "B");
+    for sem in [Semantics::Standard, Semantics::InstantaneousReaction] {
+        assert_eq!(
+            game(&p, &domain, sem),
+            Verdict::Winning,
+            "the valid plan, {sem:?}"
+        );
+    }
+    let last = p.timelines[0].tokens.len() - 1;
+    duration_link(&mut p, last).bounds = Interval::finite(5, 5);
+    assert!(!planner::validate::validate(&domain, &problem, &p).is_valid());
+    for sem in [Semantics::Standard, Semantics::InstantaneousReaction] {
+        assert_eq!(game(&p, &domain, sem), Verdict::Losing, "{sem:?}");
+    }
+}
+
+/// The same on an uncontrollable last token: nature's duration (the contingent link) outside
+/// the value's, on the final move.
+#[test]
+fn a_broken_contingent_duration_on_the_final_move_loses() {
+    // `B MEETS B`: the timeline may end in `B`, and the planner's plan does.
+    let values = "VALUE A() [1, +INF] MEETS { B(); }\n VALUE <u> B() [2, 3] MEETS { B(); }";
+    let (ddl, pdl) = one_timeline(
+        values,
+        "A(), B()",
+        10,
+        "f0 <fact> C.c.A() AT [0, 0] [1, +INF] [1, +INF];\n g0 <goal> C.c.B() AT [0, +INF] [10, +INF] [1, +INF];",
+    );
+    let (domain, problem, mut p) = planned(&ddl, &pdl).expect("a plan");
+    let end = p.timelines[0].tokens.last().unwrap().end;
+    assert_eq!(game(&p, &domain, Semantics::Standard), Verdict::Winning);
+    let link = p
+        .network
+        .contingents
+        .iter_mut()
+        .find(|c| c.contingent == end)
+        .expect("the last token is uncontrollable");
+    link.bounds = Interval::finite(2, 6);
+    assert!(!planner::validate::validate(&domain, &problem, &p).is_valid());
+    for sem in [Semantics::Standard, Semantics::InstantaneousReaction] {
+        assert_eq!(game(&p, &domain, sem), Verdict::Losing, "{sem:?}");
+    }
+}
+
+/// Watches and checks fire on the final move too: a contingent last point that nature can put
+/// too late (a watch) or too early (a bad copy of nature's edge) makes the game lose.
+#[test]
+fn watches_and_checks_fire_on_the_final_move() {
+    use planner::temporal::Stnu;
+    for (lo, hi, verdict) in [
+        (0, 4, Verdict::Losing),
+        (2, 9, Verdict::Losing),
+        (1, 5, Verdict::Winning),
+    ] {
+        let mut net = Stnu::new();
+        let a = net.add_time_point("A").unwrap();
+        let c = net.add_time_point("C").unwrap();
+        net.add_contingent(a, c, 1, 5).unwrap();
+        net.add_requirement(a, c, Some(lo), Some(hi)).unwrap();
+        for sem in [Semantics::Standard, Semantics::InstantaneousReaction] {
+            for v in [EncodeOptions::plain(), EncodeOptions::default()] {
+                let model = GameNet::from_stnu(&net, sem)
+                    .unwrap()
+                    .to_model_with(&v)
+                    .unwrap();
+                assert_eq!(
+                    keen::vv::solve_model(&model, &opts()).unwrap(),
+                    verdict,
+                    "C − A ∈ [{lo}, {hi}] {sem:?} {v:?}\n{}",
+                    model.xta
+                );
+            }
+        }
+    }
+}
+
+/// Defect 3, the issue's reproducer: `U` rigid (`[5, 5]`, a fact at 0), then `Z` of duration
+/// `[0, +INF]` pinned to end at 5. `Z` ends at the instant `U` does, which the controller knows
+/// in advance: DC in the standard semantics.
+#[test]
+fn a_rigid_contingent_then_a_zero_duration_is_controllable() {
+    let values = "VALUE <u> U() [5, 5] MEETS { Z(); }\n VALUE Z() [0, +INF] MEETS { W(); }\n \
+                  VALUE W() [1, +INF] MEETS { U(); }";
+    let (ddl, pdl) = one_timeline(
+        values,
+        "U(), Z(), W()",
+        20,
+        "f0 <fact> C.c.U() AT [0, 0] [5, 5] [5, 5];\n g0 <goal> C.c.Z() AT [5, 5] [5, 5] [0, 0];",
+    );
+    let (domain, _, p) = planned(&ddl, &pdl).expect("a plan");
+    for sem in [Semantics::Standard, Semantics::InstantaneousReaction] {
+        let r = validate_plan(&p, &domain, sem, false, &opts()).unwrap();
+        assert_eq!(
+            (r.native, r.game),
+            (Some(true), Verdict::Winning),
+            "{sem:?}"
+        );
+    }
+}
+
+/// Defect 3, the second shape: `U ∈ [3, 5]` uncontrollable from 0, then `Z` of duration
+/// `[0, +INF]` that must end by 5. Standard DC: end `Z` when `U`'s end is observed, if by 5,
+/// else at 5 (where `U` surely ends). The lane may not make `Z`'s end wait for the observation.
+#[test]
+fn an_uncertain_contingent_then_a_zero_duration_is_controllable() {
+    let values = "VALUE <u> U() [3, 5] MEETS { Z(); }\n VALUE Z() [0, +INF] MEETS { W(); }\n \
+                  VALUE W() [1, +INF] MEETS { U(); }";
+    let (ddl, pdl) = one_timeline(
+        values,
+        "U(), Z(), W()",
+        20,
+        "f0 <fact> C.c.U() AT [0, 0] [3, 5] [3, 5];\n g0 <goal> C.c.Z() AT [3, 5] [0, 5] [0, +INF];",
+    );
+    let (domain, _, p) = planned(&ddl, &pdl).expect("a plan");
+    let r = validate_plan(&p, &domain, Semantics::Standard, false, &opts()).unwrap();
+    assert_eq!((r.native, r.game), (Some(true), Verdict::Winning));
+    // With the instantaneous reaction it is DC as well (end `Z` at the observation).
+    let r = validate_plan(
+        &p,
+        &domain,
+        Semantics::InstantaneousReaction,
+        false,
+        &opts(),
+    )
+    .unwrap();
+    assert_eq!((r.native, r.game), (Some(true), Verdict::Winning));
+}
+
+/// A random small domain and problem as DDL text: `timelines` components of one type whose
+/// values form a cycle (plus a shortcut), each value controllable (`[lo, +INF]` or
+/// `[lo, hi]`, `lo` possibly 0) or uncontrollable (`[lo, hi]`, rigid when `lo = hi`, `lo`
+/// possibly 0); a fact per timeline at 0 (its duration sometimes pinned), one or two goals
+/// with small windows, and sometimes a synchronisation across timelines.
+fn random_problem(rng: &mut impl rand::Rng) -> (String, String) {
+    let values = rng.gen_range(2..=4);
+    let timelines = rng.gen_range(1..=2);
+    let horizon = rng.gen_range(8..=14);
+    let mut body = String::new();
+    let mut durations = Vec::new();
+    for v in 0..values {
+        let lo = rng.gen_range(0..=3);
+        let (u, hi) = match rng.gen_range(0..4) {
+            0 => (false, None),
+            1 => (false, Some(lo + rng.gen_range(0..=3))),
+            _ => (true, Some(lo + rng.gen_range(0..=2))),
+        };
+        let mut next = vec![(v + 1) % values];
+        if values > 2 && rng.gen_bool(0.3) {
+            next.push((v + 2) % values);
+        }
+        let meets: String = next.iter().map(|n| format!("V{n}(); ")).collect();
+        let hi_s = hi.map_or("+INF".to_string(), |h: i64| h.to_string());
+        body.push_str(&format!(
+            " VALUE {}V{v}() [{lo}, {hi_s}] MEETS {{ {meets}}}\n",
+            if u { "<u> " } else { "" }
+        ));
+        durations.push((lo, hi, u));
+    }
+    let names: Vec<String> = (0..values).map(|v| format!("V{v}()")).collect();
+    let mut ddl = format!(
+        "DOMAIN D {{\n TEMPORAL_MODULE temporal_module = [0, {horizon}], {horizon};\n \
+         COMP_TYPE SingletonStateVariable T ({}) {{\n{body} }}\n",
+        names.join(", ")
+    );
+    for t in 0..timelines {
+        ddl.push_str(&format!(
+            " COMPONENT C{t} {{FLEXIBLE c{t}(primitive)}} : T;\n"
+        ));
+    }
+    if timelines == 2 && rng.gen_bool(0.4) {
+        let (a, b) = (rng.gen_range(0..values), rng.gen_range(0..values));
+        let rel = [
+            "DURING [0, +INF] [0, +INF]",
+            "BEFORE [0, +INF]",
+            "STARTS_DURING [0, +INF] [0, +INF]",
+        ][rng.gen_range(0..3)];
+        ddl.push_str(&format!(
+            " SYNCHRONIZE C0.c0 {{ VALUE V{a}() {{ cd0 C1.c1.V{b}(); {rel} cd0; }} }}\n"
+        ));
+    }
+    ddl.push_str("}\n");
+    let mut pdl = String::from("PROBLEM P (DOMAIN D) {\n");
+    for t in 0..timelines {
+        let v = rng.gen_range(0..values);
+        let (lo, hi, _) = durations[v];
+        let dur = match hi {
+            Some(h) if rng.gen_bool(0.5) => {
+                let d = rng.gen_range(lo..=h);
+                format!("[{d}, {d}] [{d}, {d}]")
+            }
+            Some(h) => format!("[{lo}, {h}] [{lo}, {h}]"),
+            None => format!("[{}, +INF] [{}, +INF]", lo, lo),
+        };
+        pdl.push_str(&format!(" f{t} <fact> C{t}.c{t}.V{v}() AT [0, 0] {dur};\n"));
+    }
+    for g in 0..rng.gen_range(1..=2) {
+        let t = rng.gen_range(0..timelines);
+        let v = rng.gen_range(0..values);
+        let s = rng.gen_range(0..=horizon / 2);
+        let e = s + rng.gen_range(0..=4);
+        let end = if rng.gen_bool(0.5) {
+            format!("[{e}, {}]", e + rng.gen_range(0..=2))
+        } else {
+            "[0, +INF]".into()
+        };
+        pdl.push_str(&format!(
+            " g{g} <goal> C{t}.c{t}.V{v}() AT [{s}, {}] {end} [0, +INF];\n",
+            s + rng.gen_range(0..=3)
+        ));
+    }
+    pdl.push_str("}\n");
+    (ddl, pdl)
+}
+
+/// The reduction variants every plan is encoded with: plain, each reduction alone, all.
+fn variants() -> [EncodeOptions; 5] {
+    let plain = EncodeOptions::plain();
+    [
+        plain,
+        EncodeOptions {
+            implied_guards: true,
+            ..plain
+        },
+        EncodeOptions {
+            drop_redundant: true,
+            ..plain
+        },
+        EncodeOptions {
+            clock_reduction: true,
+            ..plain
+        },
+        EncodeOptions::default(),
+    ]
+}
+
+/// Plan-shaped cases with contingent links (rigid ones too), shared timelines and
+/// zero-duration values, planned from generated domains: in both semantics the native
+/// verdict, the plain encoding and every reduction of it agree (the plan-route counterpart of
+/// `tests/vv_stnu.rs::every_reduction_keeps_the_verdict`).
+#[test]
+fn generated_plans_agree_in_every_encoding() {
+    use rand::SeedableRng;
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(19);
+    let (mut plans, mut games, mut split, mut dc) = (0, 0, 0, [0usize; 2]);
+    let mut failures = Vec::new();
+    for case in 0..1500 {
+        let (ddl, pdl) = random_problem(&mut rng);
+        let Ok((domain, Some(problem))) = domain_lang::lower::load(&ddl, Some(&pdl)) else {
+            continue;
+        };
+        let o = Options {
+            allow_non_dc: true,
+            node_limit: Some(20_000),
+            ..Options::default()
+        };
+        let Ok(Outcome::Found { plan: p, .. }) = plan(&domain, &problem, &o) else {
+            continue;
+        };
+        let Some(stnu) = p.to_stnu().unwrap() else {
+            continue;
+        };
+        plans += 1;
+        let zero_lower = stnu
+            .contingents()
+            .iter()
+            .any(|c| c.lower == 0 && c.upper > 0);
+        for (s, sem) in [Semantics::Standard, Semantics::InstantaneousReaction]
+            .into_iter()
+            .enumerate()
+        {
+            if zero_lower && sem == Semantics::InstantaneousReaction {
+                continue;
+            }
+            let native = keen::vv::native_dc(&stnu, sem).unwrap();
+            dc[s] += usize::from(native);
+            let g = GameNet::from_plan(&p, &domain, sem).unwrap();
+            if g.lanes.len() > p.timelines.len() {
+                split += 1;
+            }
+            for v in variants() {
+                let model = g.to_model_with(&v).unwrap();
+                let verdict = keen::vv::solve_model(&model, &opts()).unwrap();
+                games += 1;
+                let want = if native {
+                    Verdict::Winning
+                } else {
+                    Verdict::Losing
+                };
+                if verdict != want {
+                    failures.push(format!(
+                        "#{case} {sem:?} {v:?}: native {native}, game {verdict:?}\n{ddl}{pdl}"
+                    ));
+                }
+            }
+        }
+    }
+    eprintln!(
+        "{plans} plans, {games} games, {split} with split lanes, DC std {} / IR {}",
+        dc[0], dc[1]
+    );
+    assert!(
+        failures.is_empty(),
+        "{} disagreements:\n{}",
+        failures.len(),
+        failures.join("\n")
+    );
+    assert!(
+        plans >= 150 && games >= 1000,
+        "{plans} plans, {games} games"
+    );
+    assert!(split >= 5, "{split} split cases");
+    assert!(dc[0] > 10 && dc[0] < plans, "standard DC count {}", dc[0]);
+}
