@@ -245,7 +245,7 @@ impl Game {
         Ok(Game {
             n,
             semantics,
-            all: if n == 32 { u32::MAX } else { (1u32 << n) - 1 },
+            all: (1u32 << n) - 1,
             reqs,
             touching,
             link,
