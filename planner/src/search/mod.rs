@@ -377,7 +377,7 @@ fn gap_table(d: &Domain) -> Vec<Vec<Option<i64>>> {
                 let Some(dv) = dist[v.index()] else { continue };
                 for t in &vv.transitions {
                     let cand = dv.saturating_add(w[v.index()]);
-                    if dist[t.to.index()].map_or(true, |x| cand < x) {
+                    if dist[t.to.index()].is_none_or(|x| cand < x) {
                         dist[t.to.index()] = Some(cand);
                         changed = true;
                     }
@@ -515,7 +515,7 @@ impl Search<'_> {
             }
         }
         if let Some(t) = self.opts.time_limit {
-            if self.stats.nodes % 64 == 0 && self.started.elapsed() >= t {
+            if self.stats.nodes.is_multiple_of(64) && self.started.elapsed() >= t {
                 return Err(Stop::Limit("time limit"));
             }
         }
@@ -1290,7 +1290,7 @@ impl Search<'_> {
                 .map(|t| t.to)
                 .collect::<Vec<_>>()
         };
-        let allowed = |a: Option<ValueId>, b: ValueId| a.map_or(true, |a| succ(a).contains(&b));
+        let allowed = |a: Option<ValueId>, b: ValueId| a.is_none_or(|a| succ(a).contains(&b));
         let mut out = Vec::new();
         let mut frontier: Vec<Vec<ValueId>> = vec![Vec::new()];
         for len in 0..=self.opts.max_gap_path {
@@ -1301,7 +1301,7 @@ impl Search<'_> {
                         if path.is_empty() && from.is_none() {
                             true
                         } else {
-                            last.map_or(true, |l| allowed(Some(l), b))
+                            last.is_none_or(|l| allowed(Some(l), b))
                         }
                     }
                     None => !path.is_empty() || from.is_some(),
