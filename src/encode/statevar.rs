@@ -202,22 +202,28 @@ pub(crate) fn automaton(sv: &StateVarSpec, clock: &str, drive: Drive<'_>) -> Aut
                 let mut ok = Vec::new();
                 if dmin > 0 {
                     ok.push(format!("{clock} >= {dmin}"));
-                    edges.push(format!(
-                        "{from} {arrow} {target} {{ guard {clock} < {dmin}; sync {c}?; assign bad = 1; }}"
-                    ));
                 }
                 if let Some(dmax) = dmax {
                     ok.push(format!("{clock} <= {dmax}"));
-                    edges.push(format!(
-                        "{from} {arrow} {target} {{ guard {clock} > {dmax}; sync {c}?; assign bad = 1; }}"
-                    ));
                 }
                 let guard = if ok.is_empty() {
                     String::new()
                 } else {
                     format!(" guard {};", ok.join(" && "))
                 };
+                // The nominal edge first: a move is named by its edges' locations, and
+                // `keen::exec` replays a strategy's move by the first edge of that name.
                 edges.push(format!("{from} {arrow} {target} {{{guard} sync {c}?; }}"));
+                if dmin > 0 {
+                    edges.push(format!(
+                        "{from} {arrow} {target} {{ guard {clock} < {dmin}; sync {c}?; assign bad = 1; }}"
+                    ));
+                }
+                if let Some(dmax) = dmax {
+                    edges.push(format!(
+                        "{from} {arrow} {target} {{ guard {clock} > {dmax}; sync {c}?; assign bad = 1; }}"
+                    ));
+                }
             };
             let all = || (0..k).map(Some).chain(std::iter::once(None));
             locs.push("done".into());
