@@ -3,6 +3,8 @@
 //! nothing the ε-reaction rewriting of the network does not (specification:
 //! `planner::temporal::Semantics`).
 
+use std::collections::BTreeMap;
+
 use domain_lang::model::{Domain, Problem};
 use keen::encode::{EncodeOptions, GameNet};
 use keen::vv::{validate_plan, Semantics};
@@ -308,17 +310,16 @@ fn variants() -> [EncodeOptions; 5] {
     ]
 }
 
-/// Plan-shaped cases with contingent links (rigid ones too), shared timelines and
-/// zero-duration values, planned from generated domains: in both semantics the native
-/// verdict, the plain encoding and every reduction of it agree (the plan-route counterpart of
-/// `tests/vv_stnu.rs::every_reduction_keeps_the_verdict`).
-#[test]
-fn generated_plans_agree_in_every_encoding() {
+/// A generated case: its DDL and PDL text, the domain, the planner's plan and its STNU.
+type Case = (String, String, Domain, Plan, planner::temporal::Stnu);
+
+/// The plans of `count` generated problems ([`random_problem`]) that lower and plan within a
+/// node limit, with a bounded STNU.
+fn generated_plans(seed: u64, count: usize) -> Vec<Case> {
     use rand::SeedableRng;
-    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(19);
-    let (mut plans, mut games, mut split, mut dc) = (0, 0, 0, [0usize; 2]);
-    let mut failures = Vec::new();
-    for case in 0..1500 {
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+    let mut out = Vec::new();
+    for _ in 0..count {
         let (ddl, pdl) = random_problem(&mut rng);
         let Ok((domain, Some(problem))) = domain_lang::lower::load(&ddl, Some(&pdl)) else {
             continue;
@@ -334,6 +335,21 @@ fn generated_plans_agree_in_every_encoding() {
         let Some(stnu) = p.to_stnu().unwrap() else {
             continue;
         };
+        out.push((ddl, pdl, domain, *p, stnu));
+    }
+    out
+}
+
+/// Plan-shaped cases with contingent links (rigid ones too), shared timelines and
+/// zero-duration values, planned from generated domains: in both semantics the native
+/// verdict, the plain encoding and every reduction of it agree (the plan-route counterpart of
+/// `tests/vv_stnu.rs::every_reduction_keeps_the_verdict`).
+#[test]
+fn generated_plans_agree_in_every_encoding() {
+    let cases = generated_plans(19, 1500);
+    let (mut plans, mut games, mut split, mut dc) = (0, 0, 0, [0usize; 2]);
+    let mut failures = Vec::new();
+    for (case, (ddl, pdl, domain, p, stnu)) in cases.iter().enumerate() {
         plans += 1;
         let zero_lower = stnu
             .contingents()
@@ -346,9 +362,9 @@ fn generated_plans_agree_in_every_encoding() {
             if zero_lower && sem == Semantics::InstantaneousReaction {
                 continue;
             }
-            let native = keen::vv::native_dc(&stnu, sem).unwrap();
+            let native = keen::vv::native_dc(stnu, sem).unwrap();
             dc[s] += usize::from(native);
-            let g = GameNet::from_plan(&p, &domain, sem).unwrap();
+            let g = GameNet::from_plan(p, domain, sem).unwrap();
             if g.lanes.len() > p.timelines.len() {
                 split += 1;
             }
@@ -385,4 +401,124 @@ fn generated_plans_agree_in_every_encoding() {
     );
     assert!(split >= 5, "{split} split cases");
     assert!(dc[0] > 10 && dc[0] < plans, "standard DC count {}", dc[0]);
+}
+
+/// Tightest bound `to − from ≤ w` per ordered pair, points renamed by `map` (parallel bounds
+/// say what the tightest says; a bound of a point on itself says nothing or is a conflict).
+fn tightest(
+    bounds: impl IntoIterator<Item = (usize, usize, i64)>,
+    map: &dyn Fn(usize) -> usize,
+) -> BTreeMap<(usize, usize), i64> {
+    let mut m = BTreeMap::new();
+    for (a, b, w) in bounds {
+        let (a, b) = (map(a), map(b));
+        if a == b && w >= 0 {
+            continue;
+        }
+        let e = m.entry((a, b)).or_insert(w);
+        *e = (*e).min(w);
+    }
+    m
+}
+
+/// The game's network as the specification's parts: ordinary bounds (requirements and rigid
+/// links, both halves) and non-rigid contingent links.
+fn game_parts(g: &GameNet) -> (Vec<(usize, usize, i64)>, Vec<(usize, usize, i64, i64)>) {
+    let mut bounds = Vec::new();
+    let mut halves = |a: usize, b: usize, lo: Option<i64>, hi: Option<i64>| {
+        bounds.extend(hi.map(|u| (a, b, u)));
+        bounds.extend(lo.map(|l| (b, a, -l)));
+    };
+    for r in &g.reqs {
+        halves(r.from, r.to, r.lo, r.hi);
+    }
+    let mut links = Vec::new();
+    for c in &g.ctgs {
+        if c.lo == c.hi {
+            halves(c.activation, c.contingent, Some(c.lo), Some(c.hi));
+        } else {
+            links.push((c.activation, c.contingent, c.lo, c.hi));
+        }
+    }
+    links.sort();
+    (bounds, links)
+}
+
+fn spec_parts(
+    spec: &planner::temporal::Rewritten,
+) -> (Vec<(usize, usize, i64)>, Vec<(usize, usize, i64, i64)>) {
+    let bounds = spec
+        .bounds
+        .iter()
+        .map(|&(a, b, w)| (a.index(), b.index(), w))
+        .collect();
+    let mut links: Vec<_> = spec
+        .contingents
+        .iter()
+        .map(|&(a, c, lo, hi)| (a.index(), c.index(), lo, hi))
+        .collect();
+    links.sort();
+    (bounds, links)
+}
+
+/// Both routes against the one specification (`planner::temporal::Semantics`,
+/// executable as `planner::temporal::rewrite`): the game's network after its semantics'
+/// rewriting is the specified constraint set, for STNUs (one lane per point) and for the
+/// generated plans (first token starts merged into the origin, split lanes' order
+/// requirements implied by the plan's own duration links). The native side is checked
+/// against the same function in `planner::temporal::check`'s tests.
+#[test]
+fn the_game_network_is_the_specified_rewriting() {
+    use planner::temporal::random::{plan_stnu, random_stnu};
+    use planner::temporal::rewrite;
+    use rand::{Rng, SeedableRng};
+    let id = |p: usize| p;
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(5);
+    let mut compared = 0;
+    for i in 0..1000 {
+        let net = if i % 2 == 0 {
+            let (n, k, m) = (
+                rng.gen_range(2..=6),
+                rng.gen_range(0..=3),
+                rng.gen_range(1..=6),
+            );
+            random_stnu(&mut rng, n, k, m, 6)
+        } else {
+            let n = rng.gen_range(4..=7);
+            plan_stnu(&mut rng, n, 1)
+        };
+        for sem in [Semantics::Standard, Semantics::InstantaneousReaction] {
+            let spec = rewrite(&net, sem).unwrap();
+            let g = GameNet::from_stnu(&net, sem).unwrap();
+            assert_eq!(g.scale, spec.ticks_per_unit, "#{i} {sem:?}");
+            let ((gb, gl), (sb, sl)) = (game_parts(&g), spec_parts(&spec));
+            assert_eq!(tightest(gb, &id), tightest(sb, &id), "#{i} {sem:?}");
+            assert_eq!(gl, sl, "#{i} {sem:?}");
+            compared += 1;
+        }
+    }
+    for (case, (ddl, pdl, domain, p, stnu)) in generated_plans(29, 600).iter().enumerate() {
+        for sem in [Semantics::Standard, Semantics::InstantaneousReaction] {
+            let spec = rewrite(stnu, sem).unwrap();
+            let g = GameNet::from_plan(p, domain, sem).unwrap();
+            // A point in no lane (other than the origin) was merged into the origin.
+            let mut merged = vec![true; g.names.len()];
+            for &q in g.lanes.iter().flat_map(|l| &l.points) {
+                merged[q] = false;
+            }
+            let map = |q: usize| if merged[q] { 0 } else { q };
+            let ((gb, gl), (sb, sl)) = (game_parts(&g), spec_parts(&spec));
+            let mut sl: Vec<_> = sl
+                .into_iter()
+                .map(|(a, c, lo, hi)| (map(a), c, lo, hi))
+                .collect();
+            sl.sort();
+            let what = format!("#{case} {sem:?}\n{ddl}{pdl}");
+            assert_eq!(g.scale, spec.ticks_per_unit, "{what}");
+            assert_eq!(tightest(gb, &map), tightest(sb, &map), "{what}");
+            assert_eq!(gl, sl, "{what}");
+            compared += 1;
+        }
+    }
+    assert!(compared > 2200, "{compared} networks compared");
 }

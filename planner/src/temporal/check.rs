@@ -7,26 +7,61 @@ use serde::Serialize;
 
 use super::dispatch::Dispatchable;
 use super::graph::{EdgeId, Kind, Net, Why};
-use super::{morris, rul, LinkRef, Stnu, TemporalError, TimePointId};
+use super::{add, morris, rul, LinkRef, Stnu, TemporalError, TimePointId};
 
 /// When the controller may react to an observation.
 ///
-/// # The ε-reaction reduction (how [`Semantics::Standard`] is decided)
+/// # The ε-reaction reduction (the specification both DC routes implement)
 ///
 /// Morris 2014 and RUL⁻ are stated on the labelled distance graph whose rules let the
 /// controller act at the very instant it observes a contingent point (their lower-case rule
-/// fires on paths of negative length only). The standard semantics forbids that reaction.
-/// A controller with reaction delay ε is the instantaneous controller of a network where each
-/// contingent point `C` is *observed* at `C' = C + ε`: every constraint is rewritten on `C'`
-/// (edges into `C` gain `+ε`, edges out of `C` lose `ε`; a contingent link between `A'` and
-/// `C'` shifts by `ε_C − ε_A`). The network is DC in the standard semantics iff it is DC for
-/// some reaction delay ε > 0, and then for all smaller ones.
+/// fires on paths of negative length only); the timed game of `keen::encode` lets the
+/// controller move right after nature in the same instant. Both therefore decide
+/// [`Semantics::InstantaneousReaction`] directly, and [`Semantics::Standard`] (reaction
+/// strictly after the observation) on a rewritten network. This is the one definition of that
+/// rewriting; [`rewrite`] is its executable form, and both routes are tested against it (the
+/// native distance graph here, the game's network in `keen`'s `tests/encode_semantics.rs`).
 ///
-/// With integer bounds this needs no limit: every comparison the checkers make is between
-/// path lengths `a + c·ε` with integer `a` and `|c| ≤ D`, `D` the longest chain of contingent
-/// links (a path's ε-coefficient depends only on its two end points). So all ε below `1/D`
-/// give the same run. We use delays of `depth(C)` ticks with `2D + 1` ticks per unit, which
-/// keeps every contingent lower bound positive, as both algorithms require.
+/// Given an STNU with integer bounds:
+/// 1. **Rigid links.** A contingent link `(A, [l, l], C)` is the requirement `C − A ∈ [l, l]`:
+///    `C` is known as soon as `A` is, so observing it tells nothing. (The game lets nature
+///    execute `C` at its one instant; that is the same constraint set.)
+/// 2. **Delays.** `depth(X)` is the number of non-rigid links on the chain of contingent links
+///    ending at `X` (its link, its activation's link, …), `D` the largest depth. In the
+///    standard semantics `X` is observed `δ(X) = depth(X)` *ticks* late, with `T = 2D + 1`
+///    ticks per unit; with instantaneous reaction `δ = 0` and `T = 1`.
+/// 3. **Rewriting.** Each point `X` becomes `X'`, the tick at which `X` is observed
+///    (`X' = T·X + δ(X)`). Each bound `Y − X ≤ w` (either half of a requirement or of a
+///    rigid link) becomes `Y' − X' ≤ wT + δ(Y) − δ(X)`; each non-rigid link `(A, [l, u], C)`
+///    becomes the contingent link `(A', [lT + s, uT + s], C')`, `s = δ(C) − δ(A)` (`s = 1`:
+///    every rewritten lower bound is positive, as both algorithms need).
+/// 4. The STNU is DC in the standard semantics iff the rewritten one is DC with
+///    instantaneous reaction.
+///
+/// *Proof sketch.* (a) Standard DC is ε-DC for some ε > 0 (decisions at `t` use only what
+/// happened by `t − ε`), and ε-DC implies ε'-DC for all ε' < ε (Hunsberger; Cimatti,
+/// Hunsberger, Micheli, Posenato, Roveri 2016). An instantaneous controller of the network
+/// where each `C` is seen `δ(C)·ε ≥ ε` late (step 3 with ε for a tick) uses only information
+/// at least ε old, so it is a standard controller; conversely a `Dε`-reaction controller
+/// works when every delay is at most `Dε` (it can ignore an observation until then), so a
+/// standard-DC network is DC after the rewriting for all small ε. Rigid points are
+/// predicted, not observed: step 1 loses nothing. (b) One ε suffices: every rewritten bound
+/// is `a + c·ε` with integer `a` and `c = δ(Y) − δ(X)` telescoping along paths, so the
+/// checkers compare path lengths `a + c·ε` with `|c| ≤ D`, and differences of two with
+/// `|c| ≤ 2D`. All such comparisons have the same outcome for every ε < 1/(2D); scaling by
+/// `T = 2D + 1` ticks per unit and taking ε = 1 tick is one of them, in integers.
+///
+/// *What the game's lanes may add.* A lane (one automaton per timeline) executes the
+/// timeline's boundaries `P, Q, …` in order, so it imposes `Q' ≥ P'`. The timeline order is
+/// `Q ≥ P`, i.e. `Q' − P' ≥ δ(Q) − δ(P)`. When `δ(Q) ≥ δ(P)` the lane adds nothing the
+/// order does not; when `δ(Q) < δ(P)` (a controllable `Q` after a contingent `P`: `Q` may
+/// run before `P` is observed, e.g. after a zero-duration token) the lane must not force
+/// `Q' ≥ P'` unless the rewritten network does, so the encoding splits the lane there and
+/// states the order (the token's domain duration) as a requirement. A lane must not restrict
+/// nature either: a token's contingent end is activated by its lane predecessor, so the
+/// lane order is the link's own. (An observation's end, activated by the origin, is kept
+/// after the previous observation by its lane: the timeline's order, which the plan's
+/// network must state for the native route to see it.)
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Semantics {
@@ -36,6 +71,82 @@ pub enum Semantics {
     /// At the same instant (the rules of the published algorithms read literally; the
     /// CSTNU Tool's verdicts).
     InstantaneousReaction,
+}
+
+/// The network of rule 3 of the [`Semantics`] specification: bounds in ticks.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Rewritten {
+    /// Ticks per input unit (`T`).
+    pub ticks_per_unit: i64,
+    /// Observation delay `δ` of every point, in ticks.
+    pub delay: Vec<i64>,
+    /// Ordinary bounds `to' − from' ≤ w`: both halves of every requirement and rigid link.
+    pub bounds: Vec<(TimePointId, TimePointId, i64)>,
+    /// Non-rigid contingent links `(A', [lo, hi], C')`.
+    pub contingents: Vec<(TimePointId, TimePointId, i64, i64)>,
+}
+
+/// The ε-reaction rewriting of `stnu` in `semantics`, literally as the [`Semantics`] docs
+/// state it: the reference the checkers' distance graph and the game encoding are tested
+/// against (neither calls it).
+pub fn rewrite(stnu: &Stnu, semantics: Semantics) -> Result<Rewritten, TemporalError> {
+    let n = stnu.len();
+    let links = stnu.contingents();
+    let mut depth = vec![0i64; n];
+    for (x, slot) in depth.iter_mut().enumerate() {
+        let (mut z, mut steps) = (x, 0);
+        while let Some(i) = stnu.contingent_link_of(TimePointId(z as u32)) {
+            *slot += i64::from(links[i].lower < links[i].upper);
+            z = links[i].activation.index();
+            steps += 1;
+            if steps > n {
+                return Err(TemporalError::ContingentCycle(
+                    stnu.name(TimePointId(x as u32)).to_string(),
+                ));
+            }
+        }
+    }
+    let delay = match semantics {
+        Semantics::Standard => depth,
+        Semantics::InstantaneousReaction => vec![0; n],
+    };
+    let t = 2 * delay.iter().copied().max().unwrap_or(0) + 1;
+    let tick = |w: i64, from: TimePointId, to: TimePointId| -> Result<i64, TemporalError> {
+        let shift = delay[to.index()] - delay[from.index()];
+        add(
+            w.checked_mul(t).ok_or(TemporalError::Overflow(w, t))?,
+            shift,
+        )
+    };
+    let mut bounds = Vec::new();
+    let mut halves = |from: TimePointId, to: TimePointId, lo: Option<i64>, hi: Option<i64>| {
+        if let Some(u) = hi {
+            bounds.push((from, to, tick(u, from, to)?));
+        }
+        if let Some(l) = lo {
+            let w = l.checked_neg().ok_or(TemporalError::Overflow(l, -1))?;
+            bounds.push((to, from, tick(w, to, from)?));
+        }
+        Ok::<(), TemporalError>(())
+    };
+    for r in stnu.requirements() {
+        halves(r.from, r.to, r.lower, r.upper)?;
+    }
+    let mut contingents = Vec::new();
+    for l in links {
+        let (a, c) = (l.activation, l.contingent);
+        if l.lower == l.upper {
+            halves(a, c, Some(l.lower), Some(l.upper))?;
+        } else {
+            contingents.push((a, c, tick(l.lower, a, c)?, tick(l.upper, a, c)?));
+        }
+    }
+    Ok(Rewritten {
+        ticks_per_unit: t,
+        delay,
+        bounds,
+        contingents,
+    })
 }
 
 /// A DC-checking algorithm.
@@ -213,4 +324,95 @@ fn expand(net: &Net, cycle: &[EdgeId]) -> Conflict {
     }
     let value = edges.iter().map(|e| i128::from(e.weight)).sum();
     Conflict { edges, value }
+}
+
+#[cfg(test)]
+mod tests {
+    use std::collections::BTreeMap;
+
+    use super::*;
+    use crate::temporal::random::{plan_stnu, random_stnu};
+    use rand::{Rng, SeedableRng};
+
+    /// Tightest bound per ordered pair (parallel bounds say what the tightest says).
+    fn tightest(
+        bounds: impl IntoIterator<Item = (TimePointId, TimePointId, i64)>,
+    ) -> BTreeMap<(TimePointId, TimePointId), i64> {
+        let mut m = BTreeMap::new();
+        for (a, b, w) in bounds {
+            if a == b && w >= 0 {
+                continue;
+            }
+            let e = m.entry((a, b)).or_insert(w);
+            *e = (*e).min(w);
+        }
+        m
+    }
+
+    /// The checkers' distance graph, before any derivation, is the specification's network:
+    /// same ticks, delays, ordinary bounds (split activation copies folded back) and
+    /// contingent links.
+    #[test]
+    fn the_distance_graph_is_the_specified_rewriting() {
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(19);
+        let mut rigid = 0;
+        for i in 0..2000 {
+            let net = if i % 2 == 0 {
+                let (n, k, m) = (
+                    rng.gen_range(2..=6),
+                    rng.gen_range(0..=3),
+                    rng.gen_range(1..=6),
+                );
+                random_stnu(&mut rng, n, k, m, 6)
+            } else {
+                let n = rng.gen_range(4..=7);
+                plan_stnu(&mut rng, n, 1)
+            };
+            rigid += net
+                .contingents()
+                .iter()
+                .filter(|c| c.lower == c.upper)
+                .count();
+            for sem in [Semantics::Standard, Semantics::InstantaneousReaction] {
+                let (Ok(g), Ok(spec)) = (Net::build(&net, sem), rewrite(&net, sem)) else {
+                    continue;
+                };
+                assert_eq!(g.ticks_per_unit, spec.ticks_per_unit, "#{i} {sem:?}");
+                assert_eq!(&g.delay[..net.len()], &spec.delay[..], "#{i} {sem:?}");
+                let ordinary = g
+                    .edges
+                    .iter()
+                    .filter(|e| matches!(e.kind, Kind::Ordinary) && !matches!(e.why, Why::Split))
+                    .map(|e| {
+                        (
+                            g.origin_of[e.from as usize],
+                            g.origin_of[e.to as usize],
+                            e.w,
+                        )
+                    });
+                assert_eq!(
+                    tightest(ordinary),
+                    tightest(spec.bounds.clone()),
+                    "#{i} {sem:?}"
+                );
+                let mut links: Vec<_> = g
+                    .links
+                    .iter()
+                    .map(|l| {
+                        (
+                            g.origin_of[l.a as usize],
+                            g.origin_of[l.c as usize],
+                            l.x,
+                            l.y,
+                        )
+                    })
+                    .collect();
+                let mut want = spec.contingents.clone();
+                links.sort();
+                want.sort();
+                assert_eq!(links, want, "#{i} {sem:?}");
+            }
+        }
+        assert!(rigid > 0, "no rigid link drawn");
+    }
 }

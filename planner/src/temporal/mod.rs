@@ -45,8 +45,8 @@ mod stnu;
 mod text;
 
 pub use check::{
-    check, check_with, dispatchable, dispatchable_with, is_dc, Algorithm, Conflict, ConflictEdge,
-    EdgeCase, Semantics, Verdict,
+    check, check_with, dispatchable, dispatchable_with, is_dc, rewrite, Algorithm, Conflict,
+    ConflictEdge, EdgeCase, Rewritten, Semantics, Verdict,
 };
 pub use dispatch::{
     simulate, Decision, DispatchError, Dispatchable, Dispatcher, NatureStrategy, Simulation,
