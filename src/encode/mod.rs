@@ -5,7 +5,8 @@
 //! Both routes first build a [`GameNet`]: time points, requirement links `Y − X ∈ [l, u]`,
 //! contingent links `(A, [l, u], C)`, an optional *origin* (executed at time 0), and *lanes*:
 //! sequences of points executed in order by one automaton. A plan gives one lane per timeline
-//! (its token boundaries: first start, then every token end); an STNU gives one lane per
+//! (its token boundaries: first start, then every token end; in the standard semantics a
+//! timeline may be split into several lanes, see *Semantics*); an STNU gives one lane per
 //! point. The network is then printed as UPPAAL-TIGA `.xta` text, which [`tga::xta::parse`]
 //! reads back: the exported file *is* the solved model.
 //!
@@ -21,7 +22,11 @@
 //!   `ch_<lane>_<V>` (the last end sends `ch_<lane>_end`); the StateVar follows. A succession
 //!   not in the domain's `MEETS` sets `bad = 1`, and so does leaving a value with the lane clock
 //!   outside the value's domain duration `[dmin, dmax]`. Receiving edges exist for every
-//!   channel in every location, so the StateVar never blocks the Plan (never restricts nature).
+//!   channel in every location, so the StateVar never blocks the Plan (never restricts nature),
+//!   and the edges leaving a value have that value's controllability and exclusive guards
+//!   (within the duration, below, above): a synchronisation is controllable only if all its
+//!   edges are, so nature never gets to execute a controllable point through a StateVar edge;
+//!   the controller's move at a wrong duration sets `bad` instead.
 //! - **Observer**: `OK` and `Error`, all edges uncontrollable, to `Error` on `viol?`, on
 //!   `bad == 1`, and on every *watch* (below).
 //!
@@ -90,16 +95,35 @@
 //!   successor's guards, the StateVar's duration check, a watch), so a lane's last execution
 //!   resets nothing.
 //!
-//! //! # Semantics
+//! # Semantics
 //!
 //! In the game the controller may act at the very instant it observes a contingent point
 //! (after it, in the interleaving): that is DC with *instantaneous reaction*
-//! ([`Semantics::InstantaneousReaction`]). Standard DC (reaction strictly later) is encoded
-//! by the ε-reaction rewriting (Cimatti, Hunsberger, Micheli, Posenato, Roveri 2016; the same
-//! reduction the `planner::temporal` doc describes, implemented here independently): all
-//! bounds are scaled to `T = 2D + 1` ticks per unit (`D` the longest chain of contingent
-//! links) and each contingent point `C` is observed `depth(C)` ticks late, so `Y − X ∈ [l, u]`
-//! becomes `Y' − X' ∈ [lT + ε_Y − ε_X, uT + ε_Y − ε_X]`.
+//! ([`Semantics::InstantaneousReaction`]), which is encoded directly. Standard DC (reaction
+//! strictly later) is the ε-reaction reduction *specified* in [`planner::temporal::Semantics`]
+//! (with its proof sketch; the native checkers implement the same specification, and both are
+//! tested against its executable form [`planner::temporal::rewrite`]): every bound is scaled
+//! to `T = 2D + 1` ticks per unit and each point `X` is observed `δ(X)` ticks late, `δ(X)` the
+//! number of non-rigid contingent links on its chain, so `Y − X ∈ [l, u]` becomes
+//! `Y' − X' ∈ [lT + δ(Y) − δ(X), uT + δ(Y) − δ(X)]`. A rigid link (`l = u`) adds no delay: its
+//! point is known when its activation is. It stays nature's edge here, at its one instant
+//! `A' + lT`, which is the specification's requirement `C' − A' ∈ [lT, lT]`.
+//!
+//! The lanes may impose only the timeline's order `Q ≥ P` on consecutive points, i.e.
+//! `Q' − P' ≥ δ(Q) − δ(P)`, while a lane automaton forces `Q' ≥ P'`. When `δ(Q) < δ(P)` (a
+//! controllable `Q` after a contingent `P`: `Q` may run up to `δ(P) − δ(Q)` ticks before `P`
+//! is observed, e.g. at the end of a zero-duration token, or when nature's deadline makes `P`
+//! certain) and the rewritten network does not force `Q' ≥ P'` (`d(Q, P) > 0` in its distance
+//! graph), the lane is *split* before `Q` (`GameNet` construction): the points from `Q` on
+//! form a lane `<lane>_s<i>` of their own, the token between `P` and `Q` becomes the
+//! requirement `Q − P ∈ [dmin, dmax]` of its value's domain duration (`[0, +∞]` without a
+//! StateVar), rewritten like every other, and the new lane's StateVar starts in `carried`,
+//! that token's value, checking its succession but not its duration (the requirement's). Every
+//! reduction then holds as for any lane: each lane still executes its points in order. A
+//! contingent lane point is activated by its lane predecessor in plans (a token's duration),
+//! so the lane order never restricts nature; an observation's end (activated by the origin)
+//! keeps the timeline's order, which the plan's network must state for the native route to
+//! see it.
 //!
 //! # Worked example
 //!
