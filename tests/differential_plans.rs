@@ -702,25 +702,85 @@ fn defect3_generated_zero_long_rigid_uncontrollable() {
     assert_eq!((tally.plans, tally.dc[0]), (1, 1), "{tally:?}");
 }
 
+/// The generated domain of the observation cases below: a trivial planned timeline and an
+/// external one of two or three observations.
+fn observation_domain(values: usize) -> String {
+    let names: Vec<String> = (0..values).map(|k| format!("O{k}()")).collect();
+    let chain: String = (0..values)
+        .map(|k| {
+            format!(
+                "\t\tVALUE O{k}() [0, +INF]\n\t\tMEETS {{ O{}(); }}\n",
+                (k + 1) % values
+            )
+        })
+        .collect();
+    format!(
+        "DOMAIN GEN {{
+	TEMPORAL_MODULE temporal_module = [0, 4], 4;
+	COMP_TYPE SingletonStateVariable T0 (V0(), Rest())
+	{{
+		VALUE V0() [0, 0]
+		MEETS {{ Rest(); }}
+		VALUE Rest() [0, +INF]
+		MEETS {{ V0(); }}
+	}}
+	COMP_TYPE SingletonStateVariable TExt ({})
+	{{
+{chain}	}}
+	COMPONENT L0 {{FLEXIBLE l(primitive)}} : T0;
+	COMPONENT Ext {{FLEXIBLE e(uncontrollable)}} : TExt;
+}}
+",
+        names.join(", ")
+    )
+}
+
 /// Defect 4 of issue #19 as the plan generator found it (shrunk): three observations, the
 /// second lasting exactly 1. The plan's network dropped the observations' durations, so the
-/// simulator's nature (which plays the plan's network) ended `O1` at times the game (which
-/// keeps them) deems impossible, and the strategy controller had no move.
+/// simulator's nature (which plays the plan's network) ended `O1` before `O0`, which the game
+/// (which keeps them) deems impossible: the strategy controller had no move. Since the fix of
+/// defect 3 (8f76eeb) and of defect 4 (3c28341) this case fails like the next one: the last
+/// observation may last 0.
 #[test]
 fn defect4_generated_observation_durations() {
-    let obs = |lower, width| plangen::Obs { lower, width };
-    let spec = plangen::Spec {
-        horizon: 4,
-        lanes: vec![vec![plangen::Tok {
-            lower: 0,
-            width: Some(0),
-            uncontrollable: false,
-        }]],
-        observations: vec![obs(1, 2), obs(1, 0), obs(2, 0)],
-        syncs: vec![],
-        goals: vec![],
-    };
+    let problem = "PROBLEM GEN_P (DOMAIN GEN)
+{
+	f0 <fact> L0.l.V0() AT [0, 0] [0, +INF] [0, +INF];
+	o0 <fact> Ext.e.O0() AT [0, 0] [1, 3] [1, 3];
+	o1 <fact> Ext.e.O1() AT [1, 3] [2, 4] [1, 1];
+	o2 <fact> Ext.e.O2() AT [2, 4] [4, 4] [0, 2];
+}
+";
     let mut tally = Tally::default();
-    judge_plan(&spec, &mut tally, 1).unwrap_or_else(|e| panic!("{e}"));
+    judge_ddl(&observation_domain(3), problem, &mut tally, 1).unwrap_or_else(|e| panic!("{e}"));
     assert_eq!((tally.plans, tally.dc[0]), (1, 1), "{tally:?}");
+}
+
+/// Defect 3 of issue #19, the case its first fix (8f76eeb) left open, as the generator found
+/// it after that fix (shrunk): an observation that may last 0. `O0` ends within [1, 4], `O1`
+/// at 4: when nature ends `O0` at 4, `O1` ends at the same instant. Nothing of the plan
+/// depends on either (native and brute force: DC), yet the game is lost: its external lane
+/// lets `O1` end only after `O0`'s ε-delayed observation, so nature cannot play a duration
+/// the plan allows.
+#[test]
+fn defect3_observation_may_last_zero() {
+    let problem = |o0_latest: i64| {
+        format!(
+            "PROBLEM GEN_P (DOMAIN GEN)
+{{
+	f0 <fact> L0.l.V0() AT [0, 0] [0, +INF] [0, +INF];
+	o0 <fact> Ext.e.O0() AT [0, 0] [1, {o0_latest}] [1, {o0_latest}];
+	o1 <fact> Ext.e.O1() AT [1, {o0_latest}] [4, 4] [{}, 3];
+}}
+",
+            4 - o0_latest
+        )
+    };
+    // `O1` lasting at least 1: every route agrees; lasting possibly 0: the defect.
+    for latest in [3, 4] {
+        let mut tally = Tally::default();
+        judge_ddl(&observation_domain(2), &problem(latest), &mut tally, 1)
+            .unwrap_or_else(|e| panic!("O0 ending by {latest}: {e}"));
+        assert_eq!((tally.plans, tally.dc[0]), (1, 1), "{tally:?}");
+    }
 }

@@ -410,22 +410,27 @@ impl Spec {
                 );
             }
         }
-        let mut lo = 0;
-        let mut hi = 0;
+        // Each observation's end window is exactly its start window plus its duration (so
+        // nature's choice is one contingent link); the one whose end could reach the horizon
+        // is the last, and lasts to the horizon (its duration exactly what the windows leave).
+        let (mut lo, mut hi) = (0, 0);
         for (k, o) in self.observations.iter().enumerate() {
             let (slo, shi) = (lo, hi);
-            // The last observation lasts to the horizon, whatever its drawn duration.
-            let (dlo, dhi) = if k + 1 == n_obs {
+            let last = k + 1 == n_obs || hi + o.lower + o.width >= h;
+            let (dlo, dhi) = if last {
                 (lo, hi) = (h, h);
                 (h - shi, h - slo)
             } else {
-                lo = (lo + o.lower).min(h);
-                hi = (hi + o.lower + o.width).min(h);
+                lo += o.lower;
+                hi += o.lower + o.width;
                 (o.lower, o.lower + o.width)
             };
             p += &format!(
                 "\to{k} <fact> Ext.e.O{k}() AT [{slo}, {shi}] [{lo}, {hi}] [{dlo}, {dhi}];\n"
             );
+            if last {
+                break;
+            }
         }
         p += "}\n";
         (d, p)
