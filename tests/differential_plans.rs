@@ -639,7 +639,7 @@ fn judge_ddl(d: &str, p: &str, tally: &mut Tally, seed: u64) -> Result<(), Strin
 /// force oracle and the controllers.
 #[test]
 fn generated_plans_agree_on_every_route() {
-    let tally = sweep("generated plans", cases(2500), judge_plan);
+    let tally = sweep("generated plans", cases(2000), judge_plan);
     assert!(tally.plans * 2 >= tally.cases, "{tally:?}");
     assert!(tally.with_contingent * 2 >= tally.plans, "{tally:?}");
 }

@@ -118,7 +118,8 @@ pub fn spec() -> impl Strategy<Value = Spec> {
             4i64..=12,
             prop::collection::vec(prop::collection::vec(tok(), 1..=3), lanes),
             prop::collection::vec(
-                (1i64..=4, 0i64..=3).prop_map(|(lower, width)| Obs { lower, width }),
+                (prop_oneof![Just(0i64), 1i64..=4], 0i64..=3)
+                    .prop_map(|(lower, width)| Obs { lower, width }),
                 0..=3,
             ),
             prop::collection::vec(
@@ -411,12 +412,12 @@ impl Spec {
             }
         }
         // Each observation's end window is exactly its start window plus its duration (so
-        // nature's choice is one contingent link); the one whose end could reach the horizon
+        // nature's choice is one contingent link); the one whose end could pass the horizon
         // is the last, and lasts to the horizon (its duration exactly what the windows leave).
         let (mut lo, mut hi) = (0, 0);
         for (k, o) in self.observations.iter().enumerate() {
             let (slo, shi) = (lo, hi);
-            let last = k + 1 == n_obs || hi + o.lower + o.width >= h;
+            let last = k + 1 == n_obs || hi + o.lower + o.width > h;
             let (dlo, dhi) = if last {
                 (lo, hi) = (h, h);
                 (h - shi, h - slo)
