@@ -4,7 +4,8 @@
 
 mod common;
 
-use planner::plan::{Plan, TokenId};
+use common::mutate::{contingent_of, find, renumber};
+use planner::plan::Plan;
 use planner::search::{plan, Options, Outcome};
 use planner::time::{Bound, Interval};
 use planner::validate::{validate, ViolationKind};
@@ -35,38 +36,6 @@ fn kinds(
     let r = validate(d, p, plan);
     eprintln!("{r}");
     r.violations.iter().map(|v| v.kind).collect()
-}
-
-fn find(plan: &Plan, value: &str) -> (usize, usize) {
-    for (ti, tl) in plan.timelines.iter().enumerate() {
-        if let Some(k) = tl.tokens.iter().position(|t| t.value == value) {
-            return (ti, k);
-        }
-    }
-    panic!("no {value}")
-}
-
-/// Renumber token ids densely after removing tokens.
-/// The contingent link that ends the first `value` token.
-fn contingent_of<'a>(plan: &'a mut Plan, value: &str) -> &'a mut planner::plan::ContingentLink {
-    let (ti, k) = find(plan, value);
-    let end = plan.timelines[ti].tokens[k].end;
-    plan.network
-        .contingents
-        .iter_mut()
-        .find(|l| l.contingent == end)
-        .unwrap()
-}
-
-fn renumber(plan: &mut Plan) {
-    let mut i = 0;
-    for tl in &mut plan.timelines {
-        for t in &mut tl.tokens {
-            t.id = TokenId(i);
-            i += 1;
-        }
-    }
-    plan.relations.clear();
 }
 
 #[test]

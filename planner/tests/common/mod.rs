@@ -1,6 +1,8 @@
 //! Shared helpers for planner integration tests.
 #![allow(dead_code)]
 
+pub mod mutate;
+
 use std::path::PathBuf;
 
 /// The workspace root (the directory holding the root `Cargo.toml` with `[workspace]`).
