@@ -127,45 +127,72 @@ struct Tally {
     simulations: usize,
 }
 
+/// The semantics in which `stnu` is compared, with their index in [`Tally`]'s pairs: both,
+/// except that the native checker (and the oracle) refuse lower bounds 0 with instantaneous
+/// reaction (counted).
+fn semantics_for(stnu: &Stnu, tally: &mut Tally) -> Vec<(usize, Semantics)> {
+    tally.with_contingent += usize::from(!stnu.contingents().is_empty());
+    let zero_lower = stnu.contingents().iter().any(|c| c.lower == 0);
+    if zero_lower {
+        tally.ir_skipped_zero_lower += 1;
+        vec![(0, Semantics::Standard)]
+    } else {
+        vec![
+            (0, Semantics::Standard),
+            (1, Semantics::InstantaneousReaction),
+        ]
+    }
+}
+
+/// The native verdict on `stnu` in `sem` (Morris and RUL⁻, which must agree), checked
+/// against the game's (`game` computes it) and the brute-force oracle's; `Err` describes a
+/// disagreement. An undecided game or an oracle over its budget is counted, not judged.
+fn verdicts(
+    stnu: &Stnu,
+    (i, sem): (usize, Semantics),
+    tally: &mut Tally,
+    game: impl FnOnce() -> Result<Verdict, String>,
+) -> Result<bool, String> {
+    let morris = is_dc(stnu, Algorithm::Morris, sem).map_err(|e| e.to_string())?;
+    let rul = is_dc(stnu, Algorithm::Rul, sem).map_err(|e| e.to_string())?;
+    if morris != rul {
+        return Err(format!("{sem:?}: Morris says {morris}, RUL⁻ {rul}"));
+    }
+    tally.compared[i] += 1;
+    tally.dc[i] += usize::from(rul);
+    let game = game()?;
+    let brute = brute::decide(&net_of_stnu(stnu), brute_sem(sem), BRUTE_BUDGET);
+    match brute {
+        Ok(_) => tally.brute[i] += 1,
+        Err(BruteError::Budget(_) | BruteError::TooLarge(_)) => tally.brute_over_budget += 1,
+        Err(ref e) => return Err(format!("brute force refused the network: {e:?}")),
+    }
+    let game_disagrees = match game {
+        Verdict::Winning => !rul,
+        Verdict::Losing => rul,
+        Verdict::Unknown => {
+            tally.game_unknown += 1;
+            false
+        }
+    };
+    if game_disagrees || brute.as_ref().is_ok_and(|&b| b != rul) {
+        return Err(format!(
+            "{sem:?}: native DC {rul}, game {game:?}, brute force {brute:?}"
+        ));
+    }
+    Ok(rul)
+}
+
 /// Every route's verdict on `stnu` in both semantics; `Err` describes a disagreement. When
 /// DC in the standard semantics, the dispatcher also runs against four natures.
 fn judge_stnu(stnu: &Stnu, tally: &mut Tally, seed: u64) -> Result<(), String> {
-    let zero_lower = stnu.contingents().iter().any(|c| c.lower == 0);
-    let net = net_of_stnu(stnu);
-    tally.with_contingent += usize::from(!stnu.contingents().is_empty());
-    for (i, sem) in [Semantics::Standard, Semantics::InstantaneousReaction]
-        .into_iter()
-        .enumerate()
-    {
-        if zero_lower && sem == Semantics::InstantaneousReaction {
-            tally.ir_skipped_zero_lower += 1;
-            continue;
-        }
-        let morris = is_dc(stnu, Algorithm::Morris, sem).map_err(|e| e.to_string())?;
-        let rul = is_dc(stnu, Algorithm::Rul, sem).map_err(|e| e.to_string())?;
-        if morris != rul {
-            return Err(format!("{sem:?}: Morris says {morris}, RUL⁻ {rul}"));
-        }
-        let game = compare_stnu(stnu, sem, &game_opts()).map_err(|e| e.to_string())?;
-        tally.compared[i] += 1;
-        tally.dc[i] += usize::from(rul);
-        match game.game {
-            Verdict::Unknown => tally.game_unknown += 1,
-            g if !game.agree() => return Err(format!("{sem:?}: native DC {rul}, game {g:?}")),
-            _ => {}
-        }
-        match brute::decide(&net, brute_sem(sem), BRUTE_BUDGET) {
-            Ok(b) if b != rul => {
-                return Err(format!(
-                    "{sem:?}: native DC {rul}, game {:?}, brute force {b}",
-                    game.game
-                ))
-            }
-            Ok(_) => tally.brute[i] += 1,
-            Err(BruteError::Budget(_) | BruteError::TooLarge(_)) => tally.brute_over_budget += 1,
-            Err(e) => return Err(format!("brute force refused the network: {e:?}")),
-        }
-        if rul && sem == Semantics::Standard {
+    for sem in semantics_for(stnu, tally) {
+        let game = || {
+            compare_stnu(stnu, sem.1, &game_opts())
+                .map(|a| a.game)
+                .map_err(|e| e.to_string())
+        };
+        if verdicts(stnu, sem, tally, game)? && sem.1 == Semantics::Standard {
             run_dispatcher(stnu, seed)?;
             tally.simulations += 4;
         }
@@ -446,9 +473,8 @@ fn brute_hand_solved_cases() {
         4,
     );
     assert_eq!(brute_both(&two), (Ok(false), Ok(false)));
-    // The waiting strategy: X at least 2 after A, and at most 1 after C unless C has not
-    // happened by A + 4 (X − C ≤ 1 with C ∈ [1, 6] and X − A ∈ [2, 7]): wait for C or for
-    // A + 2, whichever is later… C ≤ 1 before X: X = max(A + 2, C + reaction).
+    // A wait: X within [2, 7] after A and within [0, 1] after C ∈ A + [1, 6]. Wait for C,
+    // then execute X at max(A + 2, C + the reaction delay), at most A + 7.
     let wait = net(
         vec![req(1, 2, Some(0), Some(1)), req(0, 2, Some(2), Some(7))],
         vec![cont(0, 1, 1, 6)],
@@ -497,7 +523,8 @@ fn brute_grid_is_stable_and_agrees_with_native() {
                 );
                 compared += 1;
                 dc += usize::from(*c);
-                // How often a grid of one tick per unit would be wrong (why the grid is finer).
+                // How often one tick per unit would have been wrong: the grid is the argued one
+                // (module docs of brute.rs), this measures whether coarser ones would do too.
                 if grid > 1 && brute::decide_at(&net, sem, 1, BRUTE_BUDGET) == Ok(!native) {
                     unit_grid_wrong += 1;
                 }
@@ -568,50 +595,25 @@ fn judge_ddl(d: &str, p: &str, tally: &mut Tally, seed: u64) -> Result<(), Strin
     let Some(stnu) = plan.to_stnu()? else {
         return Err("the plan's network has an unbounded contingent link".into());
     };
-    let zero_lower = stnu.contingents().iter().any(|c| c.lower == 0);
-    tally.with_contingent += usize::from(!stnu.contingents().is_empty());
-    let net = net_of_stnu(&stnu);
     let show = |why: String| format!("{why}\n--- plan ---\n{}", plan.to_json());
-    for (i, sem) in [Semantics::Standard, Semantics::InstantaneousReaction]
-        .into_iter()
-        .enumerate()
-    {
-        if zero_lower && sem == Semantics::InstantaneousReaction {
-            tally.ir_skipped_zero_lower += 1;
-            continue;
-        }
-        let morris = is_dc(&stnu, Algorithm::Morris, sem).map_err(|e| e.to_string())?;
-        let rul = is_dc(&stnu, Algorithm::Rul, sem).map_err(|e| e.to_string())?;
-        if morris != rul {
-            return Err(show(format!("{sem:?}: Morris says {morris}, RUL⁻ {rul}")));
-        }
-        if sem == Semantics::Standard && planner_dc != rul {
+    for sem in semantics_for(&stnu, tally) {
+        let mut verdict = Verdict::Unknown;
+        let game = || {
+            verdict = validate_plan(&plan, &domain, sem.1, false, &game_opts())
+                .map_err(|e| format!("{:?}: the game route fails: {e}", sem.1))?
+                .game;
+            Ok(verdict)
+        };
+        let rul = verdicts(&stnu, sem, tally, game).map_err(show)?;
+        if sem.1 == Semantics::Standard && planner_dc != rul {
             return Err(show(format!(
                 "the planner says DC {planner_dc}, RUL⁻ {rul}"
             )));
         }
-        tally.compared[i] += 1;
-        tally.dc[i] += usize::from(rul);
-        let game = validate_plan(&plan, &domain, sem, false, &game_opts())
-            .map_err(|e| show(format!("{sem:?}: the game route fails: {e}")))?;
-        let brute = brute::decide(&net, brute_sem(sem), BRUTE_BUDGET);
-        match brute {
-            Ok(_) => tally.brute[i] += 1,
-            Err(BruteError::Budget(_) | BruteError::TooLarge(_)) => tally.brute_over_budget += 1,
-            Err(ref e) => return Err(show(format!("brute force refused the network: {e:?}"))),
-        }
-        if game.game == Verdict::Unknown {
-            tally.game_unknown += 1;
-        } else if !game.agree() || brute.as_ref().is_ok_and(|&b| b != rul) {
-            return Err(show(format!(
-                "{sem:?}: native DC {rul}, game {:?}, brute force {brute:?}",
-                game.game
-            )));
-        }
-        if rul && sem == Semantics::Standard {
+        if rul && sem.1 == Semantics::Standard {
             let mut controllers = vec![Controller::from_plan(plan.clone())
                 .map_err(|e| show(format!("DC, yet no dispatcher: {e}")))?];
-            if game.game == Verdict::Winning {
+            if verdict == Verdict::Winning {
                 controllers.push(
                     Controller::from_strategy(plan.clone(), &domain, &game_opts())
                         .map_err(|e| show(format!("winning, yet no strategy: {e}")))?,
