@@ -51,9 +51,11 @@
 //!   tick after a commitment and reactions one tick after an observation are all on the grid,
 //!   so restricting both players to the grid loses neither player a move that matters.
 //!
-//! This is a proof sketch, not a proof; the tests check it where it can fail: the verdicts
-//! at `N` and at finer grids agree (`brute_grid_is_stable_and_agrees_with_native` in `tests/differential_plans.rs`),
-//! and the hand-solved cases of `brute_hand_solved_cases` cover both semantics, DC and not.
+//! This is a proof sketch, not a proof; the tests check it where it can fail
+//! (`tests/differential_plans.rs`): the verdicts at `N` and at `2N + 1` ticks per unit agree,
+//! and agree with the native checkers, on random STNUs of any shape
+//! (`brute_grid_is_stable_and_agrees_with_native`) and on plan-shaped ones; the hand-solved
+//! cases of `brute_hand_solved_cases` cover both semantics, DC and not.
 
 use std::collections::{HashMap, HashSet};
 
@@ -422,7 +424,7 @@ impl Game {
             self.in_progress.insert(s.clone());
             let v = match self.semantics {
                 Semantics::Standard => self.controller_then_nature(&s),
-                Semantics::InstantaneousReaction => self.nature_then_controller(&s, 0),
+                Semantics::InstantaneousReaction => self.nature_then_controller(&s),
             };
             self.in_progress.remove(&s);
             v?
@@ -481,9 +483,10 @@ impl Game {
         Ok(true)
     }
 
-    /// Instantaneous reaction: nature ends links, then the controller moves knowing it.
-    fn nature_then_controller(&mut self, s: &State, declined: u32) -> Result<bool, BruteError> {
-        let (may, must) = self.eligible(s, declined);
+    /// Instantaneous reaction: nature ends links, then the controller moves knowing it (one
+    /// round: every lower bound is positive, so no link activated now can end now).
+    fn nature_then_controller(&mut self, s: &State) -> Result<bool, BruteError> {
+        let (may, must) = self.eligible(s, 0);
         for set in Self::subsets(&may)
             .filter(|set| set & must == must)
             .collect::<Vec<_>>()
