@@ -48,7 +48,7 @@ fn game_opts() -> SolveOptions {
 }
 
 /// The number of cases of a sweep: `KEEN_DIFF_CASES` when set, else `default` (a tenth of it
-/// in an unoptimised build, which is about ten times slower).
+/// in an unoptimised build, so that a plain `cargo test` stays short too).
 fn cases(default: u32) -> u32 {
     match std::env::var("KEEN_DIFF_CASES") {
         Ok(v) => v
