@@ -244,6 +244,22 @@ fn random_problem(rng: &mut impl rand::Rng) -> (String, String) {
             " COMPONENT C{t} {{FLEXIBLE c{t}(primitive)}} : T;\n"
         ));
     }
+    // Sometimes an observed timeline: two observations covering the horizon, the first
+    // ending in a window (the second's duration may then be 0 when the window reaches it).
+    let observed = rng.gen_bool(0.4);
+    let cut = (rng.gen_range(1..=horizon / 2), rng.gen_range(0..=3));
+    if observed {
+        let lo = rng.gen_range(0..=1);
+        ddl.push_str(&format!(
+            " COMP_TYPE SingletonStateVariable TExt (O0(), O1()) {{\n              VALUE O0() [{lo}, +INF] MEETS {{ O1(); }}\n VALUE O1() [0, +INF] MEETS {{ O0(); }}\n }}\n              COMPONENT Ext {{FLEXIBLE e(uncontrollable)}} : TExt;\n"
+        ));
+        if rng.gen_bool(0.5) {
+            let a = rng.gen_range(0..values);
+            ddl.push_str(&format!(
+                " SYNCHRONIZE C0.c0 {{ VALUE V{a}() {{ cd0 <?> Ext.e.O1(); DURING [0, +INF] [0, +INF] cd0; }} }}\n"
+            ));
+        }
+    }
     if timelines == 2 && rng.gen_bool(0.4) {
         let (a, b) = (rng.gen_range(0..values), rng.gen_range(0..values));
         let rel = [
@@ -269,6 +285,17 @@ fn random_problem(rng: &mut impl rand::Rng) -> (String, String) {
             None => format!("[{}, +INF] [{}, +INF]", lo, lo),
         };
         pdl.push_str(&format!(" f{t} <fact> C{t}.c{t}.V{v}() AT [0, 0] {dur};\n"));
+    }
+    if observed {
+        // The first may last to the horizon: the second then lasts 0, ending at the instant
+        // the first does, before the first's observation.
+        let b = if cut.1 == 3 { horizon } else { cut.0 + cut.1 };
+        let a = cut.0;
+        pdl.push_str(&format!(
+            " o0 <fact> Ext.e.O0() AT [0, 0] [{a}, {b}] [{a}, {b}];\n              o1 <fact> Ext.e.O1() AT [{a}, {b}] [{horizon}, {horizon}] [{}, {}];\n",
+            horizon - b,
+            horizon - a
+        ));
     }
     for g in 0..rng.gen_range(1..=2) {
         let t = rng.gen_range(0..timelines);
@@ -348,9 +375,11 @@ fn generated_plans(seed: u64, count: usize) -> Vec<Case> {
 fn generated_plans_agree_in_every_encoding() {
     let cases = generated_plans(19, 1500);
     let (mut plans, mut games, mut split, mut dc) = (0, 0, 0, [0usize; 2]);
+    let mut observed = 0;
     let mut failures = Vec::new();
     for (case, (ddl, pdl, domain, p, stnu)) in cases.iter().enumerate() {
         plans += 1;
+        observed += usize::from(p.timelines.iter().any(|t| t.external));
         let zero_lower = stnu
             .contingents()
             .iter()
@@ -386,7 +415,7 @@ fn generated_plans_agree_in_every_encoding() {
         }
     }
     eprintln!(
-        "{plans} plans, {games} games, {split} with split lanes, DC std {} / IR {}",
+        "{plans} plans ({observed} with observations), {games} games, {split} with split lanes, DC std {} / IR {}",
         dc[0], dc[1]
     );
     assert!(
@@ -400,6 +429,7 @@ fn generated_plans_agree_in_every_encoding() {
         "{plans} plans, {games} games"
     );
     assert!(split >= 5, "{split} split cases");
+    assert!(observed >= 50, "{observed} plans with observations");
     assert!(dc[0] > 10 && dc[0] < plans, "standard DC count {}", dc[0]);
 }
 

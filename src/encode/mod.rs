@@ -545,10 +545,11 @@ impl GameNet {
     /// Applies the ε-reaction rewriting for [`Semantics::Standard`] (module docs), then splits
     /// the lanes where it lets a point run before its lane predecessor's observation.
     fn with_semantics(mut self, semantics: Semantics) -> Result<GameNet, EncodeError> {
+        let n = self.names.len();
         if semantics == Semantics::InstantaneousReaction || self.ctgs.is_empty() {
+            self.split_lanes(&vec![0; n], 1)?;
             return Ok(self);
         }
-        let n = self.names.len();
         let links = self
             .ctgs
             .iter()
@@ -582,18 +583,37 @@ impl GameNet {
         Ok(self)
     }
 
-    /// Cuts every lane between consecutive points `P`, `Q` where the rewritten network lets
-    /// `Q` run before `P` in game time (module docs, *Semantics*): `Q` controllable, observed
-    /// earlier than `P` (`ε_Q < ε_P`), and `P' − Q' ≤ 0` not implied. The part from `Q` on
-    /// becomes a lane of its own, the token between them a requirement `Q − P ∈ [dmin, dmax]`
-    /// (its domain duration; `[0, +∞]` without a StateVar: the timeline's order), and the new
-    /// lane's StateVar starts in that token (`carried`). `eps`: observation delays in ticks,
-    /// `k` ticks per unit; the network is already rewritten, the StateVars' durations not.
+    /// Cuts every lane between consecutive points `P`, `Q` where the lane order would forbid
+    /// the player of `Q` a move the rewritten network allows (module docs, *Semantics*): `Q`
+    /// controllable and observed earlier than `P` (`ε_Q < ε_P`), or `Q` contingent with an
+    /// activation other than `P`; and in both cases `P' − Q' ≤ 0` not implied. The part from
+    /// `Q` on becomes a lane of its own whose StateVar starts in the token between them
+    /// (`carried`). For a controllable `Q` that token becomes the requirement
+    /// `Q − P ∈ [dmin, dmax]` (its domain duration; `[0, +∞]` without a StateVar: the
+    /// timeline's order); for a contingent one nothing is added (nature's choices are its
+    /// link's, as in the native route). `eps`: observation delays in ticks, `k` ticks per
+    /// unit; the network is already rewritten, the StateVars' durations not.
     fn split_lanes(&mut self, eps: &[i64], k: i64) -> Result<(), EncodeError> {
         let n = self.names.len();
-        let mut contingent = vec![false; n];
+        let mut activation = vec![None; n];
         for c in &self.ctgs {
-            contingent[c.contingent] = true;
+            activation[c.contingent] = Some(c.activation);
+        }
+        // Candidates before any distance (most networks have none).
+        let origin = self.origin;
+        let early = |lane: &Lane, i: usize| {
+            let (p, q) = (lane.points[i - 1], lane.points[i]);
+            match activation[q] {
+                Some(a) => a != p,
+                None => Some(q) != origin && eps[q] < eps[p],
+            }
+        };
+        if !self
+            .lanes
+            .iter()
+            .any(|l| (1..l.points.len()).any(|i| early(l, i)))
+        {
+            return Ok(());
         }
         let (monitored, fixed) = analysis::bounds(self);
         // An inconsistent network loses whatever the lanes do.
@@ -605,10 +625,7 @@ impl GameNet {
             let cuts: Vec<usize> = (1..lane.points.len())
                 .filter(|&i| {
                     let (p, q) = (lane.points[i - 1], lane.points[i]);
-                    !contingent[q]
-                        && Some(q) != self.origin
-                        && eps[q] < eps[p]
-                        && d.get(q, p).map_or(true, |x| x > 0)
+                    early(&lane, i) && d.get(q, p).map_or(true, |x| x > 0)
                 })
                 .collect();
             if cuts.is_empty() {
@@ -617,7 +634,10 @@ impl GameNet {
             }
             // Point `i` enters token `i + off` (module docs, *The model*).
             let off = usize::from(lane.locations[0] != "init");
-            for &i in &cuts {
+            for &i in cuts
+                .iter()
+                .filter(|&&i| activation[lane.points[i]].is_none())
+            {
                 let (p, q) = (lane.points[i - 1], lane.points[i]);
                 let (lo, hi) = lane
                     .statevar
