@@ -5,7 +5,8 @@
 //! requirements, widened and narrowed contingent links, changed parameters, broken fact and
 //! goal windows); whenever the independent validator rejects the result, the plan's timed game
 //! (standard semantics) must not be winning. Refusing to encode the plan is fine. Proptest
-//! shrinks a counterexample to its smallest mutation.
+//! shrinks a counterexample to its smallest mutation. A mutated plan the validator accepts is
+//! valid, and there both DC routes must agree.
 //!
 //! The observation layouts of defect 4 (the network must carry every duration the domain
 //! states) are also run end to end through `keen plan`: both DC routes agree on them.
@@ -23,6 +24,7 @@ use keen::encode::{GameNet, Semantics};
 use mutate::Mutation;
 use planner::plan::Plan;
 use planner::search::{plan, Options, Outcome};
+use planner::temporal::{self, Algorithm};
 use planner::validate::{validate, Report, ViolationKind};
 use proptest::prelude::*;
 use proptest::test_runner::{Config, RngAlgorithm, TestError, TestRng, TestRunner};
@@ -170,6 +172,10 @@ struct Counts {
     unknown: usize,
     /// Rejected plans that break only what the game does not read, and that it wins.
     won_unmonitored: usize,
+    /// Counterexamples (survey mode): monitored plans the game wins.
+    won_monitored: usize,
+    /// Counterexamples (survey mode): valid plans on which the routes disagree.
+    disagreements: usize,
 }
 
 impl Counts {
@@ -183,11 +189,13 @@ impl Counts {
         self.refused += o.refused;
         self.unknown += o.unknown;
         self.won_unmonitored += o.won_unmonitored;
+        self.won_monitored += o.won_monitored;
+        self.disagreements += o.disagreements;
     }
 
     fn row(&self, class: &str) -> String {
         format!(
-            "{class:<38} {:>5} {:>5} {:>8} {:>8} {:>9} {:>6} {:>7} {:>7} {:>9}",
+            "{class:<38} {:>5} {:>5} {:>8} {:>8} {:>9} {:>6} {:>7} {:>7} {:>9} {:>7} {:>7}",
             self.cases,
             self.not_applicable,
             self.accepted,
@@ -196,7 +204,9 @@ impl Counts {
             self.losing,
             self.refused,
             self.unknown,
-            self.won_unmonitored
+            self.won_unmonitored,
+            self.won_monitored,
+            self.disagreements
         )
     }
 }
@@ -212,9 +222,22 @@ fn game(plan: &Plan, domain: &Domain) -> Result<Verdict, String> {
     keen::vv::solve_model(&model, &opts).map_err(|e| e.to_string())
 }
 
-/// Whether the mutated plan breaks, in every execution, a rule of the domain's timelines that
-/// the game's StateVar monitors check: a duration outside its value's bounds that the
-/// controller must take or nature may take, or a value sequence outside the `MEETS` graph.
+/// A counterexample: `Err` (proptest then shrinks it), or with `KEEN_MUTATION_SURVEY=1`
+/// counted (the first ones printed) so that one run measures every class.
+fn survey(count: &mut usize, why: String) -> Result<(), String> {
+    if std::env::var("KEEN_MUTATION_SURVEY").as_deref() != Ok("1") {
+        return Err(why);
+    }
+    *count += 1;
+    if *count <= 2 {
+        eprintln!("counterexample: {why}");
+    }
+    Ok(())
+}
+
+/// Whether the mutated plan breaks a rule of the domain's timelines that the game's StateVar
+/// monitors check: a duration outside its value's bounds that the controller must take or
+/// nature may take, or a value sequence outside the `MEETS` graph.
 /// The game reads neither the problem (facts, goals, observations), nor synchronizations,
 /// nor parameters, and it takes nature's ranges from the plan's links and the coverage of the
 /// horizon from the plan's requirements; mutations that break only those are caught by the
@@ -242,7 +265,8 @@ fn breaks_timeline_rules(m: &Mutation, domain: &Domain, plan: &Plan, report: &Re
 }
 
 /// One case: `Err` (with the story) when the validator rejects a plan that breaks the
-/// domain's timeline rules and the game wins it.
+/// domain's timeline rules and the game wins it, or when the validator accepts it and the
+/// two DC routes disagree.
 fn case(
     base: &Base,
     m: &Mutation,
@@ -262,17 +286,37 @@ fn case(
     };
     let report = validate(&base.domain, &base.problem, &plan);
     if report.is_valid() {
+        // A mutation the validator accepts leaves a valid plan: both DC routes must agree.
         c.accepted += 1;
-        return Ok(());
+        let native = match plan.to_stnu() {
+            Ok(Some(net)) => temporal::is_dc(&net, Algorithm::Rul, Semantics::Standard).ok(),
+            Ok(None) => Some(false),
+            Err(_) => None,
+        };
+        return match (native, game(&plan, &base.domain)) {
+            (Some(n), Ok(g @ (Verdict::Winning | Verdict::Losing)))
+                if n != (g == Verdict::Winning) =>
+            {
+                let why = format!(
+                    "{}: {what}: a valid plan, native DC {n}, game {g:?}",
+                    base.name
+                );
+                survey(&mut c.disagreements, why)
+            }
+            _ => Ok(()),
+        };
     }
     c.rejected += 1;
     let monitored = breaks_timeline_rules(m, &base.domain, &plan, &report);
     c.monitored += usize::from(monitored);
     match game(&plan, &base.domain) {
-        Ok(Verdict::Winning) if monitored => Err(format!(
-            "{}: {what}: the validator rejects the plan but the game is winning:\n{report}",
-            base.name
-        )),
+        Ok(Verdict::Winning) if monitored => {
+            let why = format!(
+                "{}: {what}: the validator rejects the plan but the game is winning:\n{report}",
+                base.name
+            );
+            survey(&mut c.won_monitored, why)
+        }
         Ok(Verdict::Winning) => {
             c.won_unmonitored += 1;
             Ok(())
@@ -294,7 +338,7 @@ fn case(
 
 fn print_counts(counts: &BTreeMap<&'static str, Counts>) {
     eprintln!(
-        "{:<38} {:>5} {:>5} {:>8} {:>8} {:>9} {:>6} {:>7} {:>7} {:>9}",
+        "{:<38} {:>5} {:>5} {:>8} {:>8} {:>9} {:>6} {:>7} {:>7} {:>9} {:>7} {:>7}",
         "class",
         "cases",
         "n/a",
@@ -304,7 +348,9 @@ fn print_counts(counts: &BTreeMap<&'static str, Counts>) {
         "losing",
         "refused",
         "unknown",
-        "won (unm)"
+        "won (unm)",
+        "WON",
+        "DISAGR"
     );
     let mut total = Counts::default();
     for (class, c) in counts {
@@ -357,6 +403,11 @@ fn the_game_never_wins_on_a_plan_the_validator_rejects() {
     }
     let mut total = Counts::default();
     counts.values().for_each(|c| total.add(c));
+    assert_eq!(
+        (total.won_monitored, total.disagreements),
+        (0, 0),
+        "counterexamples (survey mode): monitored plans won, valid plans with disagreeing routes"
+    );
     assert!(
         total.rejected * 2 >= total.cases && total.monitored * 4 >= total.cases,
         "{} of {} mutated plans invalid, {} breaking the timelines' rules: the mutations are \
