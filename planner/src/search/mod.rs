@@ -11,9 +11,10 @@
 //!
 //! **Observations** (the tokens of external timelines) are nature's, never the controller's
 //! obligations: the plan's network must let nature do exactly what the problem and the domain
-//! promise, no less (a narrower link would make a DC verdict false) and no more (nature
-//! breaking a duration the domain states is not a scenario the plan must survive, and the game
-//! route, whose lanes execute a timeline's boundaries in order, would read it otherwise).
+//! promise, no less (a narrower link would make a DC verdict false) and no more (an
+//! observation ending before it starts, or breaking a duration the domain states, is not a
+//! scenario the plan must survive, and the game's StateVar monitors would count it as a
+//! violation while the native check would not: the two routes would judge different natures).
 //! Observation `k` of an external timeline (in the order of their start, then end, windows) is
 //! laid back to back after observation `k − 1` (the first at the origin), so its start is the
 //! previous end `e_{k−1}`. The promise is: `e_{k−1}` in its start window `S_k`, its end `e_k`
