@@ -400,7 +400,8 @@ pub struct GameDcRecord {
     pub model: ModelSize,
     /// The game's verdict (`unknown` when a limit stopped it).
     pub verdict: Verdict,
-    /// Which limit stopped it (`states` or `time`), when unknown.
+    /// Which limit stopped it (`states`, `time`, or `range`: the game leaves tga's numeric
+    /// range), when unknown.
     pub limit: Option<String>,
     /// Symbolic states explored.
     pub states: usize,
@@ -1036,6 +1037,9 @@ fn game_stage(run: &mut Run<'_>, domain: &Domain, plan: &Plan, native: bool) -> 
     });
     let (game_net, model) = match encoded {
         Ok(x) => x,
+        Err(e @ crate::encode::EncodeError::Overflow(_)) => {
+            return game_out_of_range(run, ModelSize::default(), e.to_string());
+        }
         Err(e) => {
             // An unbounded contingent duration cannot be encoded: nature could wait forever,
             // which the native route already reports as not DC.
@@ -1082,11 +1086,14 @@ fn game_stage(run: &mut Run<'_>, domain: &Domain, plan: &Plan, native: bool) -> 
     let solved = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
         tga::game::solve(&net, &query, &solve_opts)
             .map(|g| (g.verdict(), g.stats().symbolic_states, g.strategy()))
-            .map_err(|e| e.to_string())
     }));
     let (verdict, states, strategy) = match solved {
         Ok(Ok(x)) => x,
+        Ok(Err(e)) if e.is_range_limit() => {
+            return game_out_of_range(run, model.size, e.to_string())
+        }
         Ok(Err(e)) => {
+            let e = e.to_string();
             run.report
                 .errors
                 .push(format!("BUG: the game solver rejects the model: {e}"));
@@ -1165,6 +1172,31 @@ fn game_stage(run: &mut Run<'_>, domain: &Domain, plan: &Plan, native: bool) -> 
         } else {
             run.skip(Stage::Optimal, "not DC: no time-optimal controller");
         }
+    }
+    true
+}
+
+/// `dc_game` for a plan whose game leaves tga's numeric range (a constant past
+/// `tga::bound::MAX_CONSTANT` after the encoding's scaling, or a zone past the DBM's range):
+/// a limit of the game route, neither a verdict nor a bug; the native verdict stands.
+fn game_out_of_range(run: &mut Run<'_>, model: ModelSize, why: String) -> bool {
+    run.report.game_dc = Some(GameDcRecord {
+        model,
+        verdict: Verdict::Unknown,
+        limit: Some("range".into()),
+        states: 0,
+        agrees: None,
+    });
+    run.end(
+        Stage::DcGame,
+        StageStatus::Limit,
+        format!("game DC: unknown within limits: {why}"),
+    );
+    if run.opts.optimal {
+        run.skip(
+            Stage::Optimal,
+            "the game is beyond the supported numeric range",
+        );
     }
     true
 }

@@ -6,7 +6,10 @@
 //! included in a new one are retired (they stay in Waiting but are skipped). `A[] φ` is checked
 //! as `¬E<> ¬φ`. When the target is found, the path is replayed without extrapolation to give
 //! exact zones and a concrete run with rational delays. When a limit stops the search first,
-//! the verdict is [`Verdict::Unknown`], never a guess.
+//! the verdict is [`Verdict::Unknown`], never a guess. A zone that outgrows the DBM's range
+//! (possible without extrapolation, e.g. with diagonal constraints: clock values grow with every
+//! step) stops the search with [`SymbolicError::Overflow`], never with a verdict; [`solve`]
+//! (`keen solve`) prints it, and a constant beyond the range, as unknown within limits.
 
 use crate::dbm::Dbm;
 use crate::expr::{Expr, UnOp};

@@ -128,6 +128,24 @@ fn issue_chain_through_keen_solve() {
         why.contains("clock difference exceeds the supported range"),
         "{why}"
     );
+    // The same for a game whose constant is past the limit.
+    std::fs::write(&model, chain(3, MAX_CONSTANT + 1, true)).unwrap();
+    let req = SolveRequest {
+        query: Some("control: A<> P.l2".into()),
+        ..req
+    };
+    let out = solve_command(&req, &ControlOptions::default()).unwrap();
+    assert_eq!(out.exit_code, 3, "{}", out.text);
+    let r = &out.json["results"][0];
+    assert_eq!(r["result"], "unknown within limits", "{}", out.text);
+    assert!(
+        r["limit"]
+            .as_str()
+            .unwrap()
+            .contains("outside the supported range"),
+        "{}",
+        out.text
+    );
     std::fs::remove_dir_all(&dir).ok();
 }
 

@@ -119,6 +119,16 @@ fn control_query(
     };
     let (game, optimal) = match solved {
         Ok(x) => x,
+        Err(e) if e.is_range_limit() => {
+            // A valid model beyond the numeric range: unknown within limits, with the reason.
+            let limit = e.to_string();
+            return (
+                format!("{name}: unknown within limits ({limit})\n"),
+                serde_json::json!({ "query": name, "result": "unknown within limits", "limit": limit }),
+                3,
+                None,
+            );
+        }
         Err(e) => {
             return (
                 format!("{name}: error: {e}\n"),

@@ -64,6 +64,15 @@
 //! concurrent resets do not multiply the states. Zones inside the goal or the avoid set keep
 //! their initial value and are not explored further.
 //!
+//! # Numeric range
+//!
+//! Constants beyond [`crate::bound::MAX_CONSTANT`] are refused ([`GameError::Constant`]), and a
+//! zone that outgrows the DBM's range stops the solve with [`GameError::Overflow`] rather than
+//! deciding on a wrong zone ([`GameError::is_range_limit`] tells both apart from the other
+//! errors; `keen solve` prints them as unknown within limits, exit 3). The explored zones are
+//! extrapolated, so their entries stay within a few times the model's largest constant:
+//! overflow needs constants near the limit.
+//!
 //! ```
 //! use tga::game::{solve, SolveOptions, Verdict};
 //! let src = "clock x; process P() { state a { x <= 2 }, goal, bad; init a;
