@@ -451,6 +451,33 @@ fn tightest(
     m
 }
 
+/// All-pairs shortest paths of `to − from ≤ w` bounds over `n` points (`None`: unbounded),
+/// or `None` for a negative cycle.
+fn distances(
+    n: usize,
+    bounds: impl Iterator<Item = (usize, usize, i64)>,
+) -> Option<Vec<Option<i64>>> {
+    let mut d = vec![None; n * n];
+    for i in 0..n {
+        d[i * n + i] = Some(0);
+    }
+    for (a, b, w) in bounds {
+        let e = &mut d[a * n + b];
+        *e = Some(e.map_or(w, |x: i64| x.min(w)));
+    }
+    for k in 0..n {
+        for i in 0..n {
+            for j in 0..n {
+                if let (Some(x), Some(y)) = (d[i * n + k], d[k * n + j]) {
+                    let e = &mut d[i * n + j];
+                    *e = Some(e.map_or(x + y, |z: i64| z.min(x + y)));
+                }
+            }
+        }
+    }
+    (0..n).all(|i| d[i * n + i] == Some(0)).then_some(d)
+}
+
 /// The game's network as the specification's parts: ordinary bounds (requirements and rigid
 /// links, both halves) and non-rigid contingent links.
 fn game_parts(g: &GameNet) -> (Vec<(usize, usize, i64)>, Vec<(usize, usize, i64, i64)>) {
@@ -545,7 +572,22 @@ fn the_game_network_is_the_specified_rewriting() {
             sl.sort();
             let what = format!("#{case} {sem:?}\n{ddl}{pdl}");
             assert_eq!(g.scale, spec.ticks_per_unit, "{what}");
-            assert_eq!(tightest(gb, &map), tightest(sb, &map), "{what}");
+            // Same constraints, except what a split lane states (the timeline's order and the
+            // token's domain duration): the plan's network must imply that, so the game's
+            // distances are the specification's.
+            let (gt, st) = (tightest(gb, &map), tightest(sb, &map));
+            let split = g.lanes.len() > p.timelines.len();
+            if !split {
+                assert_eq!(gt, st, "{what}");
+            }
+            let n = g.names.len();
+            let with_links = |t: &BTreeMap<(usize, usize), i64>| {
+                let links = gl
+                    .iter()
+                    .flat_map(|&(a, c, lo, hi)| [(a, c, hi), (c, a, -lo)]);
+                distances(n, t.iter().map(|(&(a, b), &w)| (a, b, w)).chain(links))
+            };
+            assert_eq!(with_links(&gt), with_links(&st), "{what}");
             assert_eq!(gl, sl, "{what}");
             compared += 1;
         }

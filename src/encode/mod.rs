@@ -119,11 +119,13 @@
 //! requirement `Q − P ∈ [dmin, dmax]` of its value's domain duration (`[0, +∞]` without a
 //! StateVar), rewritten like every other, and the new lane's StateVar starts in `carried`,
 //! that token's value, checking its succession but not its duration (the requirement's). Every
-//! reduction then holds as for any lane: each lane still executes its points in order. A
-//! contingent lane point is activated by its lane predecessor in plans (a token's duration),
-//! so the lane order never restricts nature; an observation's end (activated by the origin)
-//! keeps the timeline's order, which the plan's network must state for the native route to
-//! see it.
+//! reduction then holds as for any lane: each lane still executes its points in order. The
+//! lane must not restrict nature either: a token's contingent end is activated by its lane
+//! predecessor, so the lane order is the link's own; a contingent point activated elsewhere
+//! (an observation's end, from the origin) that the rewritten network lets run before its
+//! lane predecessor is split off the same way, in both semantics (its token's duration, the
+//! requirement, holds by nature's links in a valid plan; the monitor fires where they let
+//! nature break the domain, as the StateVar would).
 //!
 //! # Worked example
 //!
@@ -588,11 +590,12 @@ impl GameNet {
     /// controllable and observed earlier than `P` (`ε_Q < ε_P`), or `Q` contingent with an
     /// activation other than `P`; and in both cases `P' − Q' ≤ 0` not implied. The part from
     /// `Q` on becomes a lane of its own whose StateVar starts in the token between them
-    /// (`carried`). For a controllable `Q` that token becomes the requirement
-    /// `Q − P ∈ [dmin, dmax]` (its domain duration; `[0, +∞]` without a StateVar: the
-    /// timeline's order); for a contingent one nothing is added (nature's choices are its
-    /// link's, as in the native route). `eps`: observation delays in ticks, `k` ticks per
-    /// unit; the network is already rewritten, the StateVars' durations not.
+    /// (`carried`), and that token becomes the requirement `Q − P ∈ [dmin, dmax]` (its domain
+    /// duration; `[0, +∞]` without a StateVar: the timeline's order), monitored like any
+    /// other: the StateVar's check, made exact. A contingent `Q` breaks it only where its
+    /// links let nature break the domain, which the StateVar would have caught as well (a
+    /// plan the validator rejects). `eps`: observation delays in ticks, `k` ticks per unit;
+    /// the network is already rewritten, the StateVars' durations not.
     fn split_lanes(&mut self, eps: &[i64], k: i64) -> Result<(), EncodeError> {
         let n = self.names.len();
         let mut activation = vec![None; n];
@@ -634,10 +637,7 @@ impl GameNet {
             }
             // Point `i` enters token `i + off` (module docs, *The model*).
             let off = usize::from(lane.locations[0] != "init");
-            for &i in cuts
-                .iter()
-                .filter(|&&i| activation[lane.points[i]].is_none())
-            {
+            for &i in &cuts {
                 let (p, q) = (lane.points[i - 1], lane.points[i]);
                 let (lo, hi) = lane
                     .statevar

@@ -59,9 +59,9 @@ use super::{add, morris, rul, LinkRef, Stnu, TemporalError, TimePointId};
 /// `Q' ≥ P'` unless the rewritten network does, so the encoding splits the lane there and
 /// states the order (the token's domain duration) as a requirement. A lane must not restrict
 /// nature either: a token's contingent end is activated by its lane predecessor, so the
-/// lane order is the link's own. (An observation's end, activated by the origin, is kept
-/// after the previous observation by its lane: the timeline's order, which the plan's
-/// network must state for the native route to see it.)
+/// lane order is the link's own; a contingent point activated elsewhere (an observation's
+/// end, from the origin) that the rewritten network lets run before its lane predecessor is
+/// split off the same way, in both semantics.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Semantics {
