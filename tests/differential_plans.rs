@@ -740,9 +740,9 @@ fn observation_domain(values: usize) -> String {
 /// Defect 4 of issue #19 as the plan generator found it (shrunk): three observations, the
 /// second lasting exactly 1. The plan's network dropped the observations' durations, so the
 /// simulator's nature (which plays the plan's network) ended `O1` before `O0`, which the game
-/// (which keeps them) deems impossible: the strategy controller had no move. Since the fix of
-/// defect 3 (8f76eeb) and of defect 4 (3c28341) this case fails like the next one: the last
-/// observation may last 0.
+/// (which keeps them) deems impossible: the strategy controller had no move. Fixed by 3c28341
+/// (the network states every observation exactly); its last observation may last 0, so it
+/// also needs the fix of the next case (10ab241).
 #[test]
 fn defect4_generated_observation_durations() {
     let problem = "PROBLEM GEN_P (DOMAIN GEN)
@@ -759,11 +759,11 @@ fn defect4_generated_observation_durations() {
 }
 
 /// Defect 3 of issue #19, the case its first fix (8f76eeb) left open, as the generator found
-/// it after that fix (shrunk): an observation that may last 0. `O0` ends within [1, 4], `O1`
-/// at 4: when nature ends `O0` at 4, `O1` ends at the same instant. Nothing of the plan
-/// depends on either (native and brute force: DC), yet the game is lost: its external lane
-/// lets `O1` end only after `O0`'s ε-delayed observation, so nature cannot play a duration
-/// the plan allows.
+/// it after that fix (shrunk; fixed by 10ab241): an observation that may last 0. `O0` ends
+/// within [1, 4], `O1` at 4: when nature ends `O0` at 4, `O1` ends at the same instant.
+/// Nothing of the plan depends on either (native and brute force: DC), yet the game was lost:
+/// its external lane let `O1` end only after `O0`'s ε-delayed observation, so nature could
+/// not play a duration the plan allows.
 #[test]
 fn defect3_observation_may_last_zero() {
     let problem = |o0_latest: i64| {
