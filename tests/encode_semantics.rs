@@ -478,9 +478,12 @@ fn distances(
     (0..n).all(|i| d[i * n + i] == Some(0)).then_some(d)
 }
 
+/// Ordinary bounds `(from, to, w)` and contingent links `(activation, contingent, lo, hi)`.
+type Parts = (Vec<(usize, usize, i64)>, Vec<(usize, usize, i64, i64)>);
+
 /// The game's network as the specification's parts: ordinary bounds (requirements and rigid
 /// links, both halves) and non-rigid contingent links.
-fn game_parts(g: &GameNet) -> (Vec<(usize, usize, i64)>, Vec<(usize, usize, i64, i64)>) {
+fn game_parts(g: &GameNet) -> Parts {
     let mut bounds = Vec::new();
     let mut halves = |a: usize, b: usize, lo: Option<i64>, hi: Option<i64>| {
         bounds.extend(hi.map(|u| (a, b, u)));
@@ -501,9 +504,7 @@ fn game_parts(g: &GameNet) -> (Vec<(usize, usize, i64)>, Vec<(usize, usize, i64,
     (bounds, links)
 }
 
-fn spec_parts(
-    spec: &planner::temporal::Rewritten,
-) -> (Vec<(usize, usize, i64)>, Vec<(usize, usize, i64, i64)>) {
+fn spec_parts(spec: &planner::temporal::Rewritten) -> Parts {
     let bounds = spec
         .bounds
         .iter()

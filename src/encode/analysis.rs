@@ -105,7 +105,7 @@ pub(super) fn distances(
     }
     for e in edges {
         let slot = &mut d[e.a * n + e.b];
-        if slot.map_or(true, |x| e.w < x) {
+        if slot.is_none_or(|x| e.w < x) {
             *slot = Some(e.w);
         }
     }
@@ -116,7 +116,7 @@ pub(super) fn distances(
                 let Some(kj) = d[k * n + j] else { continue };
                 let via = add(ik, kj)?;
                 let slot = &mut d[i * n + j];
-                if slot.map_or(true, |x| via < x) {
+                if slot.is_none_or(|x| via < x) {
                     *slot = Some(via);
                 }
             }
@@ -193,7 +193,7 @@ pub(super) fn redundant(
                     continue;
                 }
                 let dv = add(du, w)?;
-                if best[v].map_or(true, |x| dv < x) {
+                if best[v].is_none_or(|x| dv < x) {
                     best[v] = Some(dv);
                     heap.push(Reverse((dv, v)));
                 }

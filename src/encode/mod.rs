@@ -628,7 +628,7 @@ impl GameNet {
             let cuts: Vec<usize> = (1..lane.points.len())
                 .filter(|&i| {
                     let (p, q) = (lane.points[i - 1], lane.points[i]);
-                    early(&lane, i) && d.get(q, p).map_or(true, |x| x > 0)
+                    early(&lane, i) && d.get(q, p).is_none_or(|x| x > 0)
                 })
                 .collect();
             if cuts.is_empty() {

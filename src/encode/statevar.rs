@@ -192,7 +192,7 @@ pub(crate) fn automaton(sv: &StateVarSpec, clock: &str, drive: Drive<'_>) -> Aut
                 let arrow = if sv.controllable[u] { "->" } else { "-u->" };
                 let target = v.map_or("done".to_string(), vname);
                 let c = chan(v);
-                if !v.map_or(true, |v| sv.succ[u][v]) {
+                if !v.is_none_or(|v| sv.succ[u][v]) {
                     edges.push(format!(
                         "{from} {arrow} {target} {{ sync {c}?; assign bad = 1; }}"
                     ));
