@@ -191,6 +191,13 @@ fn an_uncertain_contingent_then_a_zero_duration_is_controllable() {
     let (domain, _, p) = planned(&ddl, &pdl).expect("a plan");
     let r = validate_plan(&p, &domain, Semantics::Standard, false, &opts()).unwrap();
     assert_eq!((r.native, r.game), (Some(true), Verdict::Winning));
+    // The timeline is split before `Z`'s end (its own lane, its StateVar carrying `Z`); with
+    // the instantaneous reaction it is not (nothing is observed late).
+    let lanes = |sem| GameNet::from_plan(&p, &domain, sem).unwrap().lanes;
+    let split = lanes(Semantics::Standard);
+    assert_eq!(split.len(), 2);
+    assert!(split[1].statevar.as_ref().is_some_and(|sv| sv.carried));
+    assert_eq!(lanes(Semantics::InstantaneousReaction).len(), 1);
     // With the instantaneous reaction it is DC as well (end `Z` at the observation).
     let r = validate_plan(
         &p,

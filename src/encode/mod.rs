@@ -623,6 +623,8 @@ impl GameNet {
         let Some(d) = analysis::distances(n, monitored.iter().chain(&fixed).copied())? else {
             return Ok(());
         };
+        let mut taken: std::collections::HashSet<String> =
+            self.lanes.iter().map(|l| l.name.clone()).collect();
         let mut lanes = Vec::with_capacity(self.lanes.len());
         for lane in std::mem::take(&mut self.lanes) {
             let cuts: Vec<usize> = (1..lane.points.len())
@@ -671,12 +673,16 @@ impl GameNet {
                         ..sv.clone()
                     }
                 });
+                // Process and channel names derive from it: no other lane may have it.
+                let mut name = lane.name.clone();
+                if j > 0 {
+                    name = format!("{name}_s{j}");
+                    while !taken.insert(name.clone()) {
+                        name.push('_');
+                    }
+                }
                 lanes.push(Lane {
-                    name: if j == 0 {
-                        lane.name.clone()
-                    } else {
-                        format!("{}_s{j}", lane.name)
-                    },
+                    name,
                     points: lane.points[a..b].to_vec(),
                     locations,
                     statevar,
