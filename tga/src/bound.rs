@@ -8,13 +8,15 @@
 //!
 //! - [`MAX_CONSTANT`] (2^56 ≈ 7.2·10^16) bounds the constants a model may write (guards,
 //!   invariants, assignments, queries): [`Bound::new`] refuses any other with
-//!   [`ConstantOutOfRange`]. It leaves room for plans with horizons of 10^15 scaled by the
-//!   game encoding's ticks per unit (up to 72).
+//!   [`ConstantOutOfRange`]. It leaves room for plans with horizons of 10^15 (the most the
+//!   DDL accepts) scaled by the game encoding's ticks per unit (up to 71: chains of up to 35
+//!   contingent links).
 //! - [`MAX_DIFFERENCE`] (2^60 ≈ 1.15·10^18) bounds every finite entry of a zone. A zone's
-//!   entries are sums of constants (shortest paths), so they may outgrow `MAX_CONSTANT`: the
-//!   16-fold headroom covers sixteen maximal steps without extrapolation, and every
-//!   extrapolated zone (entries bounded by the largest constant compared, times the few edges
-//!   a shortest path has in practice).
+//!   entries are sums of constants (shortest paths), so they may outgrow `MAX_CONSTANT`; but in
+//!   a canonical zone every finite entry lies between a lower-bound entry and an upper-bound
+//!   one (`d_0j ≤ d_ij ≤ d_i0`), so it takes clock *values* past 2^60 to overflow: sixteen
+//!   maximal delays in a row without extrapolation (with diagonal constraints, say), while
+//!   extrapolated zones keep clock values near the largest constant compared.
 //!
 //! A finite raw code `r` of an in-range bound has `|r| ≤ 2^61 + 1`, so a sum of two, or even
 //! three, in-range codes has magnitude at most `3·(2^61 + 1) < 2^63 − 1 = i64::MAX`: it can
@@ -27,7 +29,12 @@
 //! saturated bound silently adds or removes valuations.
 //!
 //! `i64` codes make a zone twice the size of `i32` codes (UDBM's), the price of constants that
-//! fit the plans' horizons; the DBM benches measure it (see the crate's README).
+//! fit the plans' horizons. On `benches/dbm.rs` and `benches/reach.rs` (closure, intersection,
+//! subtraction at 5, 9 and 17 clocks, `Pred_t`, Fischer 4 to 6) the change from `i32` with a
+//! saturating add to `i64` with checked stores is within the measurement noise: medians of
+//! three alternated runs differ by −27 % to +14 % with no consistent sign (shared 2-core
+//! machine, load 5). Storing every cell's minimum unconditionally, to check the range after
+//! the loop without a branch, was twice as slow: stores stay conditional.
 
 use std::fmt;
 

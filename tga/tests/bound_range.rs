@@ -4,7 +4,6 @@
 //! full clock values. Every answer must be "satisfied" or a reported range limit, never "not
 //! satisfied"; the same for the timed game and for `keen solve` (the library call behind it).
 
-use std::path::PathBuf;
 use tga::bound::{MAX_CONSTANT, MAX_DIFFERENCE};
 use tga::game::{solve, solve_command, ControlOptions, GameError, Verdict as GameVerdict};
 use tga::model::Network;
@@ -53,18 +52,23 @@ fn last(clocks: usize) -> String {
     format!("P.l{}", clocks - 1)
 }
 
-fn reach(xta: &str, query: &str) -> Result<Verdict, ReachError> {
+/// Boxed errors: tga's are large, and these helpers return them whole.
+fn reach(xta: &str, query: &str) -> Result<Verdict, Box<ReachError>> {
     let sys = tga::xta::parse(xta, "chain.xta").expect("the chain parses");
     let net = Network::compile(&sys).expect("the chain compiles");
     let q = parse_query(query, "<query>").expect("the query parses");
-    check(&net, &q, &ReachOptions::default()).map(|o| o.verdict)
+    check(&net, &q, &ReachOptions::default())
+        .map(|o| o.verdict)
+        .map_err(Box::new)
 }
 
-fn game(xta: &str, query: &str) -> Result<GameVerdict, GameError> {
+fn game(xta: &str, query: &str) -> Result<GameVerdict, Box<GameError>> {
     let sys = tga::xta::parse(xta, "chain.xta").expect("the chain parses");
     let net = Network::compile(&sys).expect("the chain compiles");
     let q = parse_query(query, "<query>").expect("the query parses");
-    solve(&net, &q, &Default::default()).map(|g| g.verdict())
+    solve(&net, &q, &Default::default())
+        .map(|g| g.verdict())
+        .map_err(Box::new)
 }
 
 /// The issue's reproducer, verbatim: 2^28 per step, six clocks.
@@ -182,7 +186,7 @@ fn long_chains_are_reachable_or_reported() {
     }
     // Past the range: an error naming the limit, never "not satisfied".
     for (clocks, c) in [(40usize, 1i64 << 55), (20, MAX_CONSTANT)] {
-        match reach(&chain(clocks, c, false), &format!("E<> {}", last(clocks))) {
+        match reach(&chain(clocks, c, false), &format!("E<> {}", last(clocks))).map_err(|e| *e) {
             Err(ReachError::Symbolic(SymbolicError::Overflow(e))) => {
                 let msg = e.to_string();
                 assert!(
@@ -198,13 +202,13 @@ fn long_chains_are_reachable_or_reported() {
 #[test]
 fn constants_beyond_the_limit_are_refused() {
     let xta = chain(3, MAX_CONSTANT + 1, false);
-    match reach(&xta, "E<> P.l2") {
+    match reach(&xta, "E<> P.l2").map_err(|e| *e) {
         Err(ReachError::Symbolic(SymbolicError::Constant(e))) => {
             assert_eq!(e.0, MAX_CONSTANT + 1)
         }
         other => panic!("{other:?}"),
     }
-    match game(&chain(3, MAX_CONSTANT + 1, true), "control: A<> P.l2") {
+    match game(&chain(3, MAX_CONSTANT + 1, true), "control: A<> P.l2").map_err(|e| *e) {
         Err(GameError::Constant(e)) => assert_eq!(e.0, MAX_CONSTANT + 1),
         other => panic!("{other:?}"),
     }
