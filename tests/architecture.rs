@@ -76,9 +76,8 @@ fn mentions_crate(code: &str, krate: &str) -> bool {
     code.match_indices(&ident).any(|(i, _)| {
         let before = i.checked_sub(1).map(|j| bytes[j]);
         let after = &code[i + ident.len()..];
-        let starts_word = before.map_or(true, |b| {
-            !(b.is_ascii_alphanumeric() || b == b'_' || b == b':')
-        });
+        let starts_word =
+            before.is_none_or(|b| !(b.is_ascii_alphanumeric() || b == b'_' || b == b':'));
         starts_word
             && (after.starts_with("::")
                 || after.starts_with(';')
@@ -95,10 +94,8 @@ fn identifier_words(code: &str) -> BTreeSet<String> {
         let mut word = String::new();
         let mut prev_lower = false;
         for c in ident.chars() {
-            if c == '_' || (c.is_uppercase() && prev_lower) {
-                if !word.is_empty() {
-                    words.insert(std::mem::take(&mut word));
-                }
+            if (c == '_' || (c.is_uppercase() && prev_lower)) && !word.is_empty() {
+                words.insert(std::mem::take(&mut word));
             }
             if c != '_' {
                 word.extend(c.to_lowercase());

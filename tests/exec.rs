@@ -595,8 +595,8 @@ mod executive_properties {
                         // Accepted: within the plan's duration of its activation.
                         let ta = real(c, &e, l.activation.index()).expect("activation happened");
                         let d = b * k - ta;
-                        prop_assert!(l.bounds.lb.as_finite().map_or(true, |lo| d >= lo * k), "{d}");
-                        prop_assert!(l.bounds.ub.as_finite().map_or(true, |hi| d <= hi * k), "{d}");
+                        prop_assert!(l.bounds.lb.as_finite().is_none_or(|lo| d >= lo * k), "{d}");
+                        prop_assert!(l.bounds.ub.as_finite().is_none_or(|hi| d <= hi * k), "{d}");
                         prop_assert!(before[p.index()].is_none());
                     }
                     (Ok(()), None) => {

@@ -89,7 +89,7 @@ impl Net {
         }
         let mut delay = vec![0i64; n];
         let mut depth_max = 0;
-        for x in 0..n {
+        for (x, delay_x) in delay.iter_mut().enumerate() {
             let mut d = 0;
             let mut z = x;
             let mut steps = 0;
@@ -105,7 +105,7 @@ impl Net {
                 }
             }
             if semantics == Semantics::Standard {
-                delay[x] = d;
+                *delay_x = d;
                 depth_max = depth_max.max(d);
             }
         }
@@ -288,7 +288,7 @@ impl Net {
                     p[v] = cand;
                     pred[v] = Some(e);
                     relaxations += 1;
-                    if relaxations % n.max(1) == 0 || relaxations > limit {
+                    if relaxations.is_multiple_of(n.max(1)) || relaxations > limit {
                         if let Some(cycle) = self.pred_cycle(&pred) {
                             return Ok(Err(cycle));
                         }

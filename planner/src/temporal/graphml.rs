@@ -36,6 +36,9 @@ fn attr(e: &BytesStart, name: &str) -> Option<String> {
         .and_then(|a| a.unescape_value().ok().map(|v| v.into_owned()))
 }
 
+/// A contingent point's labelled edges: where the first is, its activation, its bounds.
+type LabelledEdges = (usize, Option<TimePointId>, Option<i64>, Option<i64>);
+
 /// Reads a CSTNU Tool `.stnu` GraphML file; `file` names the input in error messages.
 pub fn read_graphml(file: &str, input: &str) -> Result<Stnu, TemporalError> {
     let err = |at: usize, message: String| TemporalError::Parse {
@@ -92,13 +95,11 @@ pub fn read_graphml(file: &str, input: &str) -> Result<Stnu, TemporalError> {
                     _ => {}
                 }
             }
-            Event::Text(t) => {
-                if current_key.is_some() {
-                    let t = t
-                        .unescape()
-                        .map_err(|e| err(at, format!("bad text: {e}")))?;
-                    text.push_str(&t);
-                }
+            Event::Text(t) if current_key.is_some() => {
+                let t = t
+                    .unescape()
+                    .map_err(|e| err(at, format!("bad text: {e}")))?;
+                text.push_str(&t);
             }
             Event::End(e) => match e.name().as_ref() {
                 b"data" => {
@@ -134,9 +135,7 @@ pub fn read_graphml(file: &str, input: &str) -> Result<Stnu, TemporalError> {
             .map_err(|_| err(at, format!("`{s}` is not an integer value")))
     };
     let mut requirements: Vec<(TimePointId, TimePointId, i64)> = Vec::new();
-    // Contingent point name → (at, activation, lower, upper).
-    let mut labelled: HashMap<String, (usize, Option<TimePointId>, Option<i64>, Option<i64>)> =
-        HashMap::new();
+    let mut labelled: HashMap<String, LabelledEdges> = HashMap::new();
     let mut plain: HashMap<(TimePointId, TimePointId), (usize, i64)> = HashMap::new();
     let mut order: Vec<String> = Vec::new();
     for e in &edges {

@@ -90,7 +90,7 @@ fn offer(f: &mut Frame, state: State, dist: i64, next: EdgeId) {
     if dominated(f, state, dist) {
         return;
     }
-    if f.labels.get(&state).map_or(true, |l| dist < l.dist) {
+    if f.labels.get(&state).is_none_or(|l| dist < l.dist) {
         f.labels.insert(state, Label { dist, next });
         f.heap.push(Reverse((dist, state.0, state.1)));
     }

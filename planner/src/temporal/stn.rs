@@ -230,7 +230,7 @@ impl Stn {
             for &(t, w) in &adj[s as usize] {
                 let rc = add(add(w, pi(s))?, -pi(t))?;
                 let cand = add(d, rc)?;
-                if reduced[t as usize].map_or(true, |old| cand < old) {
+                if reduced[t as usize].is_none_or(|old| cand < old) {
                     reduced[t as usize] = Some(cand);
                     heap.push(Reverse((cand, t)));
                 }
