@@ -5,6 +5,45 @@ use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
 
+use crate::output::{print_err, print_out};
+
+/// The one way the binary writes: results to stdout ([`print_out`]), diagnostics to stderr
+/// ([`print_err`]); no `print!` elsewhere, because `print!` panics (exit 101) when the reader of
+/// stdout has gone away.
+///
+/// A closed stdout (`keen plan … | head -1`) ends the process at once, with no message and
+/// exit 0, whatever the command's verdict would have been: ripgrep's rule (its `main` exits
+/// 0 on `BrokenPipe`). The reader took what it wanted and closed the pipe on purpose; a
+/// message or a failure code would only break `set -o pipefail` scripts. Any other failure
+/// to write stdout (a full disk) loses results: it is reported, exit 2. A failing stderr is
+/// ignored, as there is nowhere left to say so.
+mod output {
+    use std::io::Write;
+
+    /// Writes a result to stdout (see the module docs for a closed stdout).
+    pub fn print_out(text: &str) {
+        let mut o = std::io::stdout().lock();
+        if let Err(e) = o.write_all(text.as_bytes()).and_then(|()| o.flush()) {
+            stdout_failed(&e);
+        }
+    }
+
+    /// Writes a diagnostic to stderr.
+    pub fn print_err(text: &str) {
+        let _ = std::io::stderr().lock().write_all(text.as_bytes());
+    }
+
+    /// Ends the process after stdout failed: quietly with exit 0 on a closed pipe, else
+    /// with the error and exit 2.
+    pub fn stdout_failed(e: &std::io::Error) -> ! {
+        if e.kind() == std::io::ErrorKind::BrokenPipe {
+            std::process::exit(i32::from(keen::exit::OK));
+        }
+        print_err(&format!("error: cannot write to standard output: {e}\n"));
+        std::process::exit(i32::from(keen::exit::INPUT));
+    }
+}
+
 // Every stage allocates many small nodes (syntax trees, plans, zones); mimalloc serves them
 // faster than the system allocator (domain-lang's parse + lower bench: see its README
 // figures), and the sweep's memory stays within its limits.
@@ -281,6 +320,9 @@ enum Command {
     },
     /// Write the timed game of a plan (Plan, StateVar and Observer automata; standard-DC
     /// encoding, see keen::encode) with its `.q` query, and print the model size.
+    ///
+    /// The plan is validated first: an invalid plan is refused (exit 1, its violations
+    /// listed), as the game of an invalid plan proves nothing. Exit 0 written, 2 input errors.
     #[command(
         after_help = "Example:\n  keen export --plan plan.json --domain rover.ddl --problem rover.pdl --format xta --out model/"
     )]
@@ -405,8 +447,8 @@ fn run(cli: Cli) -> ExitCode {
                 sim_seed,
             };
             let o = keen::plan_cmd::plan_command(&req);
-            print!("{}", o.stdout);
-            eprint!("{}", o.stderr);
+            print_out(&o.stdout);
+            print_err(&o.stderr);
             ExitCode::from(o.code)
         }
         Command::Verify {
@@ -417,8 +459,8 @@ fn run(cli: Cli) -> ExitCode {
         } => {
             let o =
                 keen::plan_cmd::verify_command(&domain, &problem, &plan, format == Format::Json);
-            print!("{}", o.stdout);
-            eprint!("{}", o.stderr);
+            print_out(&o.stdout);
+            print_err(&o.stderr);
             ExitCode::from(o.code)
         }
         Command::Check {
@@ -429,8 +471,10 @@ fn run(cli: Cli) -> ExitCode {
         } => match keen::check::check_files_with(&domain, problem.as_deref(), reachability) {
             Ok(report) => {
                 match format {
-                    Format::Text => print!("{}", keen::check::render_text(&report)),
-                    Format::Json => println!("{:#}", keen::check::render_json(&report)),
+                    Format::Text => print_out(&keen::check::render_text(&report)),
+                    Format::Json => {
+                        print_out(&format!("{:#}\n", keen::check::render_json(&report)))
+                    }
                 }
                 ExitCode::from(if report.is_valid() {
                     keen::exit::OK
@@ -439,7 +483,7 @@ fn run(cli: Cli) -> ExitCode {
                 })
             }
             Err(e) => {
-                eprintln!("error: {e}");
+                print_err(&format!("error: {e}\n"));
                 ExitCode::from(keen::exit::INPUT)
             }
         },
@@ -474,15 +518,15 @@ fn run(cli: Cli) -> ExitCode {
                 optimal,
             };
             match tga::game::solve_command(&req, &game) {
-                Ok(out) => {
+                Ok(o) => {
                     match format {
-                        Format::Text => print!("{}", out.text),
-                        Format::Json => println!("{:#}", out.json),
+                        Format::Text => print_out(&o.text),
+                        Format::Json => print_out(&format!("{:#}\n", o.json)),
                     }
-                    ExitCode::from(out.exit_code)
+                    ExitCode::from(o.exit_code)
                 }
                 Err(e) => {
-                    eprintln!("error: {e}");
+                    print_err(&format!("error: {e}\n"));
                     ExitCode::from(keen::exit::INPUT)
                 }
             }
@@ -501,11 +545,11 @@ fn run(cli: Cli) -> ExitCode {
             };
             match keen::rover::gen_command(params, out.as_deref()) {
                 Ok(text) => {
-                    print!("{text}");
+                    print_out(&text);
                     ExitCode::from(keen::exit::OK)
                 }
                 Err(e) => {
-                    eprintln!("error: {e}");
+                    print_err(&format!("error: {e}\n"));
                     ExitCode::from(keen::exit::INPUT)
                 }
             }
@@ -519,7 +563,7 @@ fn run(cli: Cli) -> ExitCode {
             format,
         } => {
             use keen::planner::temporal::{Algorithm, Semantics};
-            let out = keen::dc::run(&keen::dc::DcRequest {
+            let o = keen::dc::run(&keen::dc::DcRequest {
                 file,
                 algorithm: if algorithm == "morris" {
                     Algorithm::Morris
@@ -535,8 +579,8 @@ fn run(cli: Cli) -> ExitCode {
                 dispatchable,
                 json: format == Format::Json,
             });
-            print!("{}", out.stdout);
-            ExitCode::from(out.exit_code)
+            print_out(&o.stdout);
+            ExitCode::from(o.exit_code)
         }
         Command::Synthesize {
             domain,
@@ -552,8 +596,8 @@ fn run(cli: Cli) -> ExitCode {
             };
             let strategy = (kind == "strategy").then_some(&opts);
             let o = keen::exec::synthesize_kind_command(&domain, &problem, &plan, &out, strategy);
-            print!("{}", o.stdout);
-            eprint!("{}", o.stderr);
+            print_out(&o.stdout);
+            print_err(&o.stderr);
             ExitCode::from(o.code)
         }
         Command::Simulate {
@@ -577,8 +621,8 @@ fn run(cli: Cli) -> ExitCode {
                 nature,
                 format == Format::Json,
             );
-            print!("{}", o.stdout);
-            eprint!("{}", o.stderr);
+            print_out(&o.stdout);
+            print_err(&o.stderr);
             ExitCode::from(o.code)
         }
         Command::Export {
@@ -594,10 +638,10 @@ fn run(cli: Cli) -> ExitCode {
                 "plan2tiga" => ExportFormat::Plan2tiga,
                 _ => ExportFormat::Xta,
             };
-            let (stdout, code) =
-                keen::encode::export_command(&plan, &domain, &problem, format, &out);
-            print!("{stdout}");
-            ExitCode::from(code)
+            let o = keen::encode::export_command(&plan, &domain, &problem, format, &out);
+            print_out(&o.stdout);
+            print_err(&o.stderr);
+            ExitCode::from(o.code)
         }
         Command::Sweep {
             pictures,
@@ -626,11 +670,26 @@ fn run(cli: Cli) -> ExitCode {
                 out,
             };
             let o = keen::sweep::sweep_command(&req);
-            print!("{}", o.stdout);
-            eprint!("{}", o.stderr);
+            print_out(&o.stdout);
+            print_err(&o.stderr);
             ExitCode::from(o.code)
         }
-        Command::Execute { controller } => ExitCode::from(keen::exec::execute_command(&controller)),
+        Command::Execute { controller } => {
+            use keen::exec::ExecuteError;
+            let stdin = std::io::stdin();
+            match keen::exec::execute_command(&controller, stdin.lock(), std::io::stdout().lock()) {
+                Ok(code) => ExitCode::from(code),
+                Err(ExecuteError::Output(e)) => output::stdout_failed(&e),
+                Err(e @ ExecuteError::Controller(_)) => {
+                    print_err(&e.to_string());
+                    ExitCode::from(keen::exit::INPUT)
+                }
+                Err(e) => {
+                    print_err(&format!("error: {e}\n"));
+                    ExitCode::from(keen::exit::INPUT)
+                }
+            }
+        }
     }
 }
 

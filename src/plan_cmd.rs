@@ -141,6 +141,19 @@ pub fn load(domain: &Path, problem: &Path) -> Result<(Domain, Problem), String> 
     }
 }
 
+/// Loads a domain and problem ([`load`]) and a plan file (JSON); the message on error.
+pub fn load_plan(
+    domain: &Path,
+    problem: &Path,
+    plan: &Path,
+) -> Result<(Domain, Problem, Plan), String> {
+    let (d, p) = load(domain, problem)?;
+    let text = std::fs::read_to_string(plan)
+        .map_err(|e| format!("error: cannot read {}: {e}\n", plan.display()))?;
+    let plan = Plan::from_json(&text).map_err(|e| format!("error: {}: {e}\n", plan.display()))?;
+    Ok((d, p, plan))
+}
+
 /// `keen plan`: the pipeline ([`crate::pipeline`]), its report printed, its files written.
 pub fn plan_command(req: &PlanRequest) -> CommandOutput {
     let opts = match req.options() {
@@ -203,24 +216,9 @@ pub fn verify_command(
     plan_path: &Path,
     json_out: bool,
 ) -> CommandOutput {
-    let (domain, problem) = match load(domain, problem) {
+    let (domain, problem, plan) = match load_plan(domain, problem, plan_path) {
         Ok(x) => x,
         Err(e) => return CommandOutput::input_error(e),
-    };
-    let text = match std::fs::read_to_string(plan_path) {
-        Ok(t) => t,
-        Err(e) => {
-            return CommandOutput::input_error(format!(
-                "error: cannot read {}: {e}\n",
-                plan_path.display()
-            ))
-        }
-    };
-    let plan = match Plan::from_json(&text) {
-        Ok(p) => p,
-        Err(e) => {
-            return CommandOutput::input_error(format!("error: {}: {e}\n", plan_path.display()))
-        }
     };
     let report = validate(&domain, &problem, &plan);
     let dc = match plan.to_stnu() {

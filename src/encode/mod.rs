@@ -777,22 +777,39 @@ pub fn export(
     })
 }
 
-/// `keen export`: loads the domain, problem and plan, writes the model and prints its size.
-/// Returns standard output and the exit code ([`crate::exit`]).
+/// `keen export`: loads the domain, problem and plan, validates the plan (independent
+/// validator), writes the model and prints its size. An invalid plan is refused (exit 1, its
+/// violations on stderr): the game only reads the domain's timeline rules, so it may be won
+/// on a plan that breaks the problem, and such a win proves nothing.
 pub fn export_command(
     plan: &std::path::Path,
     domain: &std::path::Path,
     problem: &std::path::Path,
     format: ExportFormat,
     out: &std::path::Path,
-) -> (String, u8) {
-    let run = || -> Result<Exported, String> {
-        let (domain, _problem) = crate::plan_cmd::load(domain, problem)?;
-        let text = std::fs::read_to_string(plan).map_err(|e| format!("{}: {e}", plan.display()))?;
-        let plan = Plan::from_json(&text).map_err(|e| format!("{}: {e}", plan.display()))?;
-        export(&plan, &domain, format, out)
+) -> crate::plan_cmd::CommandOutput {
+    use crate::exit;
+    use crate::plan_cmd::CommandOutput;
+    let fail = |code, stderr: String| CommandOutput {
+        code,
+        stdout: String::new(),
+        stderr,
     };
-    match run() {
+    let (domain, problem, plan) = match crate::plan_cmd::load_plan(domain, problem, plan) {
+        Ok(x) => x,
+        Err(e) => return fail(exit::INPUT, e),
+    };
+    let report = planner::validate::validate(&domain, &problem, &plan);
+    if !report.is_valid() {
+        return fail(
+            exit::NEGATIVE,
+            format!(
+                "error: the plan is not valid for this domain and problem; the game of an \
+                 invalid plan proves nothing, so none is written:\n{report}"
+            ),
+        );
+    }
+    match export(&plan, &domain, format, out) {
         Ok(e) => {
             let mut s = String::new();
             for f in &e.files {
@@ -803,8 +820,12 @@ pub fn export_command(
                 "model: {} locations, {} edges, {} clocks, {} bytes (encoded in {} µs)",
                 e.size.locations, e.size.edges, e.size.clocks, e.size.bytes, e.micros
             );
-            (s, crate::exit::OK)
+            CommandOutput {
+                code: exit::OK,
+                stdout: s,
+                stderr: String::new(),
+            }
         }
-        Err(e) => (format!("error: {e}\n"), crate::exit::INPUT),
+        Err(e) => fail(exit::INPUT, format!("error: {e}\n")),
     }
 }

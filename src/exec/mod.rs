@@ -70,7 +70,7 @@ mod strategy;
 
 pub use strategy::{GameFile, LaneFile};
 
-pub use protocol::{execute, execute_command, simulate_command};
+pub use protocol::{execute, execute_command, simulate_command, ExecuteError};
 
 pub use executive::{Command, Executive, Observation, ObservationKind, Rejection, Step};
 pub use simulate::{run_once, simulate, Nature, RunOutcome, SimulationReport};
@@ -527,22 +527,9 @@ pub fn synthesize_kind_command(
         stdout: String::new(),
         stderr,
     };
-    let (d, p) = match crate::plan_cmd::load(domain, problem) {
+    let (d, p, plan_v) = match crate::plan_cmd::load_plan(domain, problem, plan) {
         Ok(x) => x,
         Err(e) => return fail(exit::INPUT, e),
-    };
-    let text = match std::fs::read_to_string(plan) {
-        Ok(t) => t,
-        Err(e) => {
-            return fail(
-                exit::INPUT,
-                format!("error: cannot read {}: {e}\n", plan.display()),
-            )
-        }
-    };
-    let plan_v = match Plan::from_json(&text) {
-        Ok(x) => x,
-        Err(e) => return fail(exit::INPUT, format!("error: {}: {e}\n", plan.display())),
     };
     let report = planner::validate::validate(&d, &p, &plan_v);
     if !report.is_valid() {

@@ -65,19 +65,35 @@ struct Input {
     now: Option<i64>,
 }
 
+/// Why [`execute`] could not go on.
+#[derive(Debug, thiserror::Error)]
+pub enum ExecuteError {
+    /// The controller file could not be read or loaded (its message, with the path).
+    #[error("{0}")]
+    Controller(String),
+    /// Reading the input failed.
+    #[error("cannot read the input: {0}")]
+    Input(#[source] std::io::Error),
+    /// Writing a command failed: the commands' reader is gone (a `BrokenPipe`) or the output
+    /// is broken; the caller decides (the binary exits quietly on a closed pipe).
+    #[error("cannot write the output: {0}")]
+    Output(#[source] std::io::Error),
+}
+
 /// `keen execute`: reads observations from `input`, writes commands to `output`, until EOF
 /// (exit 0), the plan is done (exit 0) or an observation breaks the plan (exit 1).
 pub fn execute(
     controller: &Controller,
     input: impl BufRead,
     mut output: impl Write,
-) -> std::io::Result<u8> {
+) -> Result<u8, ExecuteError> {
     let k = controller.ticks_per_unit();
     let origin = controller.plan().origin;
     let mut exec = Executive::new(controller);
-    let say = |out: &mut dyn Write, v: serde_json::Value| -> std::io::Result<()> {
-        writeln!(out, "{v}")?;
-        out.flush()
+    let say = |out: &mut dyn Write, v: serde_json::Value| -> Result<(), ExecuteError> {
+        writeln!(out, "{v}")
+            .and_then(|()| out.flush())
+            .map_err(ExecuteError::Output)
     };
     say(
         &mut output,
@@ -87,7 +103,7 @@ pub fn execute(
     let answer = |exec: &mut Executive,
                   out: &mut dyn Write,
                   tick: i64|
-     -> std::io::Result<Option<u8>> {
+     -> Result<Option<u8>, ExecuteError> {
         loop {
             match exec.step(tick) {
                 Err(r) => {
@@ -123,7 +139,7 @@ pub fn execute(
         return Ok(code);
     }
     for (n, line) in input.lines().enumerate() {
-        let line = line?;
+        let line = line.map_err(ExecuteError::Input)?;
         if line.trim().is_empty() {
             continue;
         }
@@ -193,21 +209,13 @@ fn end_of(kind: ObservationKind) -> planner::plan::Endpoint {
     }
 }
 
-/// `keen execute --controller C`: the protocol on stdin/stdout.
-pub fn execute_command(controller: &std::path::Path) -> u8 {
-    let c = match load(controller) {
-        Ok(c) => c,
-        Err(e) => {
-            eprint!("{e}");
-            return exit::INPUT;
-        }
-    };
-    let stdin = std::io::stdin();
-    match execute(&c, stdin.lock(), std::io::stdout().lock()) {
-        Ok(code) => code,
-        Err(e) => {
-            eprintln!("error: {e}");
-            exit::INPUT
-        }
-    }
+/// `keen execute --controller C`: loads the controller and runs [`execute`] on `input` and
+/// `output` (the binary's stdin and stdout).
+pub fn execute_command(
+    controller: &std::path::Path,
+    input: impl BufRead,
+    output: impl Write,
+) -> Result<u8, ExecuteError> {
+    let c = load(controller).map_err(ExecuteError::Controller)?;
+    execute(&c, input, output)
 }
