@@ -79,7 +79,8 @@ fn case_text(case: EdgeCase) -> &'static str {
     }
 }
 
-fn conflict_json(net: &Stnu, c: &Conflict) -> serde_json::Value {
+/// A conflict as JSON: its value, edges (with the link each comes from) and links.
+pub fn conflict_json(net: &Stnu, c: &Conflict) -> serde_json::Value {
     json!({
         "value": i64::try_from(c.value).ok(),
         "edges": c.edges.iter().map(|e| json!({
@@ -91,6 +92,26 @@ fn conflict_json(net: &Stnu, c: &Conflict) -> serde_json::Value {
         })).collect::<Vec<_>>(),
         "links": c.links().into_iter().map(|l| link_text(net, l)).collect::<Vec<_>>(),
     })
+}
+
+/// A conflict as text: its value and one line per edge, with the link it comes from.
+pub fn conflict_text(net: &Stnu, c: &Conflict) -> String {
+    let mut s = format!(
+        "conflict: semi-reducible negative cycle of value {} over {} links\n",
+        c.value,
+        c.links().len()
+    );
+    for e in &c.edges {
+        s.push_str(&format!(
+            "  {} --{}{}--> {}    from: {}\n",
+            net.name(e.from),
+            case_text(e.case),
+            e.weight,
+            net.name(e.to),
+            link_text(net, e.link)
+        ));
+    }
+    s
 }
 
 /// Runs `keen dc`: reads, checks, reports; bad input gives exit code 2 and a message.
@@ -183,23 +204,7 @@ pub fn run(req: &DcRequest) -> DcOutcome {
             },
         ));
         if let Some(c) = &conflict {
-            {
-                s.push_str(&format!(
-                    "conflict: semi-reducible negative cycle of value {} over {} links\n",
-                    c.value,
-                    c.links().len()
-                ));
-                for e in &c.edges {
-                    s.push_str(&format!(
-                        "  {} --{}{}--> {}    from: {}\n",
-                        net.name(e.from),
-                        case_text(e.case),
-                        e.weight,
-                        net.name(e.to),
-                        link_text(&net, e.link)
-                    ));
-                }
-            }
+            s.push_str(&conflict_text(&net, c));
         } else if !dc {
             s.push_str("(--explain prints the conflict: a semi-reducible negative cycle)\n");
         }

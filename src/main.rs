@@ -66,6 +66,21 @@ enum Format {
     Json,
 }
 
+/// `keen verify --dc`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+enum DcRoutes {
+    Native,
+    Game,
+    Both,
+}
+
+/// The DC semantics asked of both routes.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+enum SemanticsArg {
+    Standard,
+    Instantaneous,
+}
+
 #[derive(Subcommand)]
 enum Command {
     // Each subcommand is one variant here and one library call in `run`.
@@ -133,12 +148,18 @@ enum Command {
         #[arg(long)]
         allow_non_dc: bool,
     },
-    /// Verify a plan file against its domain and problem (independent validator) and check
-    /// its network for dynamic controllability.
+    /// Verify a plan file against its domain and problem (independent validator) and judge
+    /// its dynamic controllability: natively (STNU check), by its timed game, or both.
     ///
-    /// Exit 0 when valid and DC, 1 otherwise, 2 on input errors.
+    /// Prints each verdict with its time; with --explain, a negative verdict's reason: the
+    /// native conflict cycle and the game's counter-strategy. The game of an invalid plan is
+    /// not run (it proves nothing).
+    ///
+    /// Exit 0 when valid and DC, 1 when not valid or not DC (or when native and game
+    /// disagree: a BUG, reported on stderr), 3 when the game is unknown within --max-states
+    /// and nothing says not DC, 2 on input errors.
     #[command(
-        after_help = "Example:\n  keen verify --domain problems/rover/p1-w1-f0/rover.ddl --problem problems/rover/p1-w1-f0/rover.pdl --plan plan.json"
+        after_help = "Example:\n  keen verify --domain problems/rover/p1-w1-f0/rover.ddl --problem problems/rover/p1-w1-f0/rover.pdl --plan plan.json\n  keen verify --domain rover.ddl --problem rover.pdl --plan plan.json --dc native --semantics instantaneous --explain --format json"
     )]
     Verify {
         /// The domain file (.ddl).
@@ -153,6 +174,19 @@ enum Command {
         /// Output format.
         #[arg(long, value_enum, default_value_t = Format::Text)]
         format: Format,
+        /// The DC routes: the native STNU check, the timed game, or both (which must agree).
+        #[arg(long, value_enum, default_value_t = DcRoutes::Both)]
+        dc: DcRoutes,
+        /// standard: the controller reacts strictly after an observation; instantaneous: at
+        /// the same instant.
+        #[arg(long, value_enum, default_value_t = SemanticsArg::Standard)]
+        semantics: SemanticsArg,
+        /// When not DC, print why: the native conflict cycle, the game's counter-strategy.
+        #[arg(long)]
+        explain: bool,
+        /// Symbolic-state limit of the game.
+        #[arg(long, default_value_t = keen::pipeline::PipelineOptions::default().max_states)]
+        max_states: usize,
     },
     /// Parse, resolve and validate a domain (and a problem); print diagnostics and a summary.
     ///
@@ -456,9 +490,30 @@ fn run(cli: Cli) -> ExitCode {
             problem,
             plan,
             format,
+            dc,
+            semantics,
+            explain,
+            max_states,
         } => {
-            let o =
-                keen::plan_cmd::verify_command(&domain, &problem, &plan, format == Format::Json);
+            use keen::plan_cmd::{DcRoutes as Routes, VerifyRequest};
+            use keen::planner::temporal::Semantics;
+            let o = keen::plan_cmd::verify_command(&VerifyRequest {
+                domain,
+                problem,
+                plan,
+                json: format == Format::Json,
+                dc: match dc {
+                    DcRoutes::Native => Routes::Native,
+                    DcRoutes::Game => Routes::Game,
+                    DcRoutes::Both => Routes::Both,
+                },
+                semantics: match semantics {
+                    SemanticsArg::Standard => Semantics::Standard,
+                    SemanticsArg::Instantaneous => Semantics::InstantaneousReaction,
+                },
+                explain,
+                max_states: Some(max_states),
+            });
             print_out(&o.stdout);
             print_err(&o.stderr);
             ExitCode::from(o.code)

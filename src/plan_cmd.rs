@@ -208,42 +208,249 @@ pub fn plan_command(req: &PlanRequest) -> CommandOutput {
     }
 }
 
-/// `keen verify`: validate a plan file against its domain and problem, and check its network
-/// for dynamic controllability. Exit 0 when valid and DC, 1 otherwise.
-pub fn verify_command(
-    domain: &Path,
-    problem: &Path,
-    plan_path: &Path,
-    json_out: bool,
-) -> CommandOutput {
-    let (domain, problem, plan) = match load_plan(domain, problem, plan_path) {
+/// Which dynamic-controllability routes `keen verify` runs.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum DcRoutes {
+    /// The native STNU checker (RUL⁻) alone.
+    Native,
+    /// The timed game alone.
+    Game,
+    /// Both, which must agree.
+    Both,
+}
+
+/// Arguments of `keen verify`.
+#[derive(Clone, Debug)]
+pub struct VerifyRequest {
+    /// Domain file.
+    pub domain: PathBuf,
+    /// Problem file.
+    pub problem: PathBuf,
+    /// Plan file (JSON).
+    pub plan: PathBuf,
+    /// Print JSON instead of text.
+    pub json: bool,
+    /// The DC routes to run.
+    pub dc: DcRoutes,
+    /// The semantics both routes are asked.
+    pub semantics: temporal::Semantics,
+    /// Explain a negative verdict: the native conflict, the game's counter-strategy.
+    pub explain: bool,
+    /// Symbolic-state limit of the game (default: `keen plan`'s).
+    pub max_states: Option<usize>,
+}
+
+/// Levels of the game's counter-strategy that `--explain` prints (as `keen solve` does).
+const COUNTER_DEPTH: usize = 8;
+
+/// The native route's verdict and, on request, its conflict.
+fn native_route(
+    plan: &Plan,
+    semantics: temporal::Semantics,
+    explain: bool,
+) -> Result<(serde_json::Value, String, bool), String> {
+    let started = std::time::Instant::now();
+    let Some(net) = plan.to_stnu()? else {
+        let why = "a contingent duration is unbounded";
+        return Ok((
+            json!({"dynamically_controllable": false, "time_ms": 0.0, "note": why}),
+            format!("native DC: NO ({why})\n"),
+            false,
+        ));
+    };
+    let dc = temporal::is_dc(&net, Algorithm::Rul, semantics).map_err(|e| e.to_string())?;
+    let ms = started.elapsed().as_secs_f64() * 1e3;
+    // Morris keeps the path bookkeeping the conflict needs (RUL⁻ keeps none): only on request.
+    let conflict = if !dc && explain {
+        temporal::check_with(&net, Algorithm::Morris, semantics)
+            .map_err(|e| e.to_string())?
+            .conflict
+    } else {
+        None
+    };
+    let mut text = format!(
+        "native DC: {} (RUL⁻, checked in {ms:.3} ms)\n",
+        if dc { "yes" } else { "NO" }
+    );
+    if let Some(c) = &conflict {
+        text.extend(
+            crate::dc::conflict_text(&net, c)
+                .lines()
+                .map(|l| format!("  {l}\n")),
+        );
+    }
+    let value = json!({
+        "dynamically_controllable": dc,
+        "time_ms": ms,
+        "conflict": conflict.as_ref().map(|c| crate::dc::conflict_json(&net, c)),
+    });
+    Ok((value, text, dc))
+}
+
+/// The game route's verdict and, on request, nature's counter-strategy.
+fn game_route(
+    domain: &Domain,
+    plan: &Plan,
+    req: &VerifyRequest,
+) -> Result<(serde_json::Value, String, tga::game::Verdict), String> {
+    use tga::game::Verdict;
+    let d = PipelineOptions::default();
+    let opts = tga::game::SolveOptions {
+        max_states: req.max_states.unwrap_or(d.max_states),
+        timeout: d.game_timeout,
+    };
+    let depth = if req.explain { COUNTER_DEPTH } else { 0 };
+    let g =
+        crate::vv::game_dc(plan, domain, req.semantics, &opts, depth).map_err(|e| e.to_string())?;
+    let ms = g.micros as f64 / 1e3;
+    let verdict = match g.game {
+        Verdict::Winning => "winning".to_string(),
+        Verdict::Losing => "losing".to_string(),
+        Verdict::Unknown => format!(
+            "unknown within limits ({})",
+            g.limit.as_deref().unwrap_or("time")
+        ),
+    };
+    let mut text = format!(
+        "game DC: {verdict} ({} states, {} locations, {} edges, {} clocks, encoded and solved in {ms:.3} ms)\n",
+        g.symbolic_states, g.size.locations, g.size.edges, g.size.clocks
+    );
+    if let Some(n) = &g.note {
+        text.push_str(&format!("  {n}\n"));
+    }
+    if let Some(c) = &g.counter {
+        text.push_str("  counter-strategy (nature's spoiling moves):\n");
+        text.extend(c.to_text().lines().map(|l| format!("    {l}\n")));
+    }
+    let value = json!({
+        "verdict": g.game,
+        "limit": g.limit,
+        "note": g.note,
+        "states": g.symbolic_states,
+        "model": g.size,
+        "time_ms": ms,
+        "counter_strategy": g.counter,
+    });
+    Ok((value, text, g.game))
+}
+
+/// `keen verify`: validate a plan file against its domain and problem (independent
+/// validator), and judge its dynamic controllability by the routes of `req.dc`.
+///
+/// Exit 0 when valid and DC (every route run says so), 1 when not valid or a route says
+/// not DC, 3 when no route says not DC but the game is unknown within its limits, 2 on
+/// input errors. Native and game disagreeing is a BUG, reported on stderr, exit 1. The game
+/// of an invalid plan proves nothing: it is not run.
+pub fn verify_command(req: &VerifyRequest) -> CommandOutput {
+    use tga::game::Verdict;
+    let (domain, problem, plan) = match load_plan(&req.domain, &req.problem, &req.plan) {
         Ok(x) => x,
         Err(e) => return CommandOutput::input_error(e),
     };
     let report = validate(&domain, &problem, &plan);
-    let dc = match plan.to_stnu() {
-        Ok(Some(net)) => match temporal::check(&net, Algorithm::Rul) {
-            Ok(v) => Some(v.is_dc()),
-            Err(e) => return CommandOutput::input_error(format!("error: {e}\n")),
-        },
-        Ok(None) => Some(false),
-        Err(e) => return CommandOutput::input_error(format!("error: {e}\n")),
+    let semantics = match req.semantics {
+        temporal::Semantics::Standard => "standard",
+        temporal::Semantics::InstantaneousReaction => "instantaneous",
     };
-    let ok = report.is_valid() && dc == Some(true);
-    let stdout = if json_out {
+    let mut text = format!("{report}semantics: {semantics}\n");
+    let mut stderr = String::new();
+    let native = if req.dc != DcRoutes::Game {
+        match native_route(&plan, req.semantics, req.explain) {
+            Ok((v, t, dc)) => {
+                text.push_str(&t);
+                Some((v, dc))
+            }
+            Err(e) => return CommandOutput::input_error(format!("error: {e}\n")),
+        }
+    } else {
+        None
+    };
+    let game = if req.dc == DcRoutes::Native {
+        None
+    } else if !report.is_valid() {
+        text.push_str("game DC: not run (the game of an invalid plan proves nothing)\n");
+        None
+    } else {
+        match game_route(&domain, &plan, req) {
+            Ok((v, t, verdict)) => {
+                text.push_str(&t);
+                Some((v, verdict))
+            }
+            Err(e) => {
+                return CommandOutput {
+                    code: exit::NEGATIVE,
+                    stdout: String::new(),
+                    stderr: format!("error: BUG: the game route failed on a valid plan: {e}\n"),
+                }
+            }
+        }
+    };
+    let native_dc = native.as_ref().map(|(_, dc)| *dc);
+    let game_dc = match game.as_ref().map(|(_, v)| *v) {
+        Some(Verdict::Winning) => Some(Some(true)),
+        Some(Verdict::Losing) => Some(Some(false)),
+        Some(Verdict::Unknown) => Some(None),
+        None => None,
+    };
+    let agree = match (native_dc, game_dc) {
+        (Some(n), Some(Some(g))) => Some(n == g),
+        _ => None,
+    };
+    let disagree = agree == Some(false);
+    if disagree {
+        stderr.push_str(&format!(
+            "error: BUG: the DC routes disagree: native says {}, the game says {}. One of them is wrong; please report it with the plan, domain and problem.\n",
+            if native_dc == Some(true) { "DC" } else { "not DC" },
+            if game_dc == Some(Some(true)) { "winning" } else { "losing" },
+        ));
+    }
+    let says_no = native_dc == Some(false) || game_dc == Some(Some(false));
+    let unknown = game_dc == Some(None);
+    let dc = if disagree || says_no {
+        Some(false)
+    } else if unknown {
+        None
+    } else {
+        Some(true)
+    };
+    let code = if disagree || says_no || !report.is_valid() {
+        exit::NEGATIVE
+    } else if unknown {
+        exit::LIMIT
+    } else {
+        exit::OK
+    };
+    if !req.explain && says_no && !disagree {
+        text.push_str("(--explain prints the native conflict and the game's counter-strategy)\n");
+    }
+    text.push_str(&format!(
+        "dynamically controllable: {}\n",
+        match dc {
+            Some(true) => "yes",
+            Some(false) if disagree => "NO (the routes disagree: a BUG)",
+            Some(false) => "NO",
+            None => "unknown within limits",
+        }
+    ));
+    let stdout = if req.json {
         format!(
             "{:#}\n",
-            json!({"valid": report.is_valid(), "violations": report.violations, "dynamically_controllable": dc})
+            json!({
+                "valid": report.is_valid(),
+                "violations": report.violations,
+                "semantics": semantics,
+                "native": native.map(|(v, _)| v),
+                "game": game.map(|(v, _)| v),
+                "agree": agree,
+                "dynamically_controllable": dc,
+            })
         )
     } else {
-        format!(
-            "{report}dynamically controllable: {}\n",
-            if dc == Some(true) { "yes" } else { "NO" }
-        )
+        text
     };
     CommandOutput {
-        code: if ok { exit::OK } else { exit::NEGATIVE },
+        code,
         stdout,
-        stderr: String::new(),
+        stderr,
     }
 }

@@ -104,6 +104,93 @@ pub fn compare_stnu(
     })
 }
 
+/// The game route on one plan ([`game_dc`]).
+#[derive(Clone, Debug, serde::Serialize)]
+pub struct GameDc {
+    /// The verdict; [`Verdict::Unknown`] when a limit stopped the solver first.
+    pub game: Verdict,
+    /// Which limit left the verdict unknown: `states`, `time`, or `range` (a constant or a
+    /// clock difference beyond tga's numeric range, issue #19's rule: never a bug).
+    pub limit: Option<String>,
+    /// Why nothing was solved: a contingent duration is unbounded (nature may wait forever:
+    /// lost without a game), or the numeric range.
+    pub note: Option<String>,
+    /// Model size.
+    pub size: ModelSize,
+    /// Symbolic states stored by the solver.
+    pub symbolic_states: usize,
+    /// Encoding and solving time (µs).
+    pub micros: u128,
+    /// When losing: nature's spoiling moves, to `counter_depth` levels.
+    pub counter: Option<tga::game::CounterStrategy>,
+}
+
+/// Judges `plan` by the game route alone in `semantics`, within `opts`; when lost, with the
+/// counter-strategy (`counter_depth` levels; 0 for none).
+pub fn game_dc(
+    plan: &Plan,
+    domain: &Domain,
+    semantics: Semantics,
+    opts: &SolveOptions,
+    counter_depth: usize,
+) -> Result<GameDc, VvError> {
+    let t0 = Instant::now();
+    let out_of_range = |size: ModelSize, why: String| GameDc {
+        game: Verdict::Unknown,
+        limit: Some("range".into()),
+        note: Some(why),
+        size,
+        symbolic_states: 0,
+        micros: t0.elapsed().as_micros(),
+        counter: None,
+    };
+    let model = match GameNet::from_plan(plan, domain, semantics).and_then(|g| g.to_model()) {
+        Ok(m) => m,
+        Err(e @ crate::encode::EncodeError::Overflow(_)) => {
+            return Ok(out_of_range(ModelSize::default(), e.to_string()))
+        }
+        Err(e @ crate::encode::EncodeError::UnboundedContingent(_)) => {
+            return Ok(GameDc {
+                game: Verdict::Losing,
+                limit: None,
+                note: Some(format!("not encoded: {e}")),
+                size: ModelSize::default(),
+                symbolic_states: 0,
+                micros: t0.elapsed().as_micros(),
+                counter: None,
+            })
+        }
+        Err(e) => return Err(e.into()),
+    };
+    let (net, q) = compile(&model)?;
+    let game = match solve(&net, &q, opts) {
+        Ok(g) => g,
+        Err(e) if e.is_range_limit() => return Ok(out_of_range(model.size, e.to_string())),
+        Err(e) => return Err(VvError::Model(e.to_string())),
+    };
+    let states = game.stats().symbolic_states;
+    let verdict = game.verdict();
+    let limit = (verdict == Verdict::Unknown).then(|| {
+        if states >= opts.max_states {
+            "states".to_string()
+        } else {
+            "time".to_string()
+        }
+    });
+    let counter = (counter_depth > 0)
+        .then(|| game.counter_strategy(counter_depth))
+        .flatten();
+    Ok(GameDc {
+        game: verdict,
+        limit,
+        note: None,
+        size: model.size,
+        symbolic_states: states,
+        micros: t0.elapsed().as_micros(),
+        counter,
+    })
+}
+
 /// Plan execution validation of one plan, with times.
 #[derive(Clone, Debug, serde::Serialize)]
 pub struct PlanDc {
