@@ -1086,6 +1086,7 @@ fn game_stage(run: &mut Run<'_>, domain: &Domain, plan: &Plan, native: bool) -> 
     let solved = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
         tga::game::solve(&net, &query, &solve_opts)
             .map(|g| (g.verdict(), g.stats().symbolic_states, g.strategy()))
+            .map_err(Box::new)
     }));
     let (verdict, states, strategy) = match solved {
         Ok(Ok(x)) => x,
@@ -1286,7 +1287,7 @@ fn optimal_stage(run: &mut Run<'_>, domain: &Domain, plan: &Plan, scale: i64) {
     };
     let agrees = match (verdict, below) {
         (Verdict::Unknown, _) | (_, Some(Verdict::Unknown)) => None,
-        (at, below) => Some(at == Verdict::Winning && below.map_or(true, |b| b == Verdict::Losing)),
+        (at, below) => Some(at == Verdict::Winning && below.is_none_or(|b| b == Verdict::Losing)),
     };
     let controller = match strategy {
         Some(c) if run.opts.controller == ControllerChoice::Auto => Ok((c, "game, time-optimal")),

@@ -146,6 +146,9 @@ impl Bound {
     /// `(a, ≺₁) + (b, ≺₂) = (a + b, ≺)` where `≺` is `≤` only if both are; `∞` absorbs.
     /// Exact for up to three in-range operands (module docs); the result may be out of range,
     /// which [`Bound::in_range`] tells before it is stored.
+    // Not `std::ops::Add`: the sum may leave the storable range, which the caller must check
+    // before storing it, and an operator would hide that.
+    #[allow(clippy::should_implement_trait)]
     #[inline]
     pub fn add(self, other: Bound) -> Bound {
         if self.is_inf() || other.is_inf() {

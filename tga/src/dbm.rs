@@ -540,9 +540,9 @@ impl Dbm {
             return None;
         }
         let mut point = vec![0i64; self.dim];
-        for k in 1..self.dim {
+        for (k, slot) in point.iter_mut().enumerate().skip(1) {
             let v = -z.get(0, k).constant().expect("lower bounds are finite");
-            point[k] = v;
+            *slot = v;
             let ok = z.constrain(k, 0, Bound::difference(v, false)?);
             debug_assert!(
                 ok,

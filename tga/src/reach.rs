@@ -379,7 +379,10 @@ pub enum SolveError {
     #[error("{0}")]
     Parse(#[from] crate::xta::ParseError),
     #[error("{path}: {source}")]
-    Model { path: String, source: ModelError },
+    Model {
+        path: String,
+        source: Box<ModelError>,
+    },
     #[error("{0}: unknown model format (expected .xta or .xml)")]
     Format(String),
     #[error("no query: give --query FILE.q or -q \"E<> …\" (or a .xml model with queries)")]
@@ -440,7 +443,10 @@ pub fn load(req: &SolveRequest) -> Result<(Network, Vec<crate::query::QueryItem>
     if queries.is_empty() {
         return Err(SolveError::NoQuery);
     }
-    let net = Network::compile(&system).map_err(|source| SolveError::Model { path, source })?;
+    let net = Network::compile(&system).map_err(|source| SolveError::Model {
+        path,
+        source: Box::new(source),
+    })?;
     Ok((net, queries))
 }
 

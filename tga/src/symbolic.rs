@@ -141,8 +141,8 @@ fn local_bounds(net: &Network) -> Vec<Vec<(Vec<i64>, Vec<i64>)>> {
                 changed = false;
                 for (k, e) in pr.edges.iter().enumerate() {
                     let (src, dst) = (e.source.index(), e.target.index());
-                    for x in 1..dim {
-                        if resets[k][x] {
+                    for (x, &reset) in resets[k].iter().enumerate().take(dim).skip(1) {
+                        if reset {
                             continue;
                         }
                         for side in 0..2 {

@@ -163,9 +163,11 @@ impl<'n> Arena<'n> {
                 "diagonal clock constraints in the objective".into(),
             ));
         }
-        let mut read = crate::model::ClockBounds::default();
-        read.lower = vec![None; net.dim()];
-        read.upper = vec![None; net.dim()];
+        let mut read = crate::model::ClockBounds {
+            lower: vec![None; net.dim()],
+            upper: vec![None; net.dim()],
+            has_diagonals: false,
+        };
         objective.keep.add_clock_bounds(net, &mut read);
         if let Some(g) = &objective.goal {
             g.add_clock_bounds(net, &mut read);
@@ -173,11 +175,11 @@ impl<'n> Arena<'n> {
         let objective_clocks = read.max().iter().map(Option::is_some).collect();
         let mut max_bounds: Vec<i64> = bounds.max().iter().map(|m| m.unwrap_or(-1)).collect();
         max_bounds.resize(net.dim(), -1);
-        max_bounds.extend(std::iter::repeat(extra_max).take(extra_clocks));
+        max_bounds.extend(std::iter::repeat_n(extra_max, extra_clocks));
         let side = |v: &[Option<i64>]| -> Vec<i64> {
             let mut out: Vec<i64> = v.iter().map(|m| m.unwrap_or(-1)).collect();
             out.resize(net.dim(), -1);
-            out.extend(std::iter::repeat(extra_max).take(extra_clocks));
+            out.extend(std::iter::repeat_n(extra_max, extra_clocks));
             out
         };
         let (lower_bounds, upper_bounds) = (side(&bounds.lower), side(&bounds.upper));

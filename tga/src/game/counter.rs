@@ -270,7 +270,7 @@ pub fn play_counter(
         let (pts, inv_end) = instants(&mut c, &zones, &step);
         let pts: Vec<i128> = pts
             .into_iter()
-            .filter(|&d| inv_end.map_or(true, |h| d <= h))
+            .filter(|&d| inv_end.is_none_or(|h| d <= h))
             .collect();
         // The controller's random plan: an instant, and a move there if one is enabled.
         let pick = rng.gen_range(0..pts.len());

@@ -46,19 +46,19 @@ pub(crate) fn delay_window(
         }
     }
     let (mut lo, mut lo_strict, mut hi, mut hi_strict) = (0i128, false, None::<i128>, false);
-    for i in 1..n {
+    for (i, &x_i) in clocks.iter().enumerate().take(n).skip(1) {
         // x_i + d ≤ c  ⇒  d ≤ c·den − x_i.
         if let Some(c) = z.get(i, 0).constant() {
-            let h = i128::from(c) * den - clocks[i];
+            let h = i128::from(c) * den - x_i;
             let strict = z.get(i, 0).is_strict();
-            if hi.map_or(true, |cur| h < cur || (h == cur && strict)) {
+            if hi.is_none_or(|cur| h < cur || (h == cur && strict)) {
                 hi = Some(h);
                 hi_strict = strict;
             }
         }
         // −(x_i + d) ≤ c  ⇒  d ≥ −c·den − x_i.
         if let Some(c) = z.get(0, i).constant() {
-            let l = -i128::from(c) * den - clocks[i];
+            let l = -i128::from(c) * den - x_i;
             let strict = z.get(0, i).is_strict();
             if l > lo || (l == lo && strict) {
                 lo = l;

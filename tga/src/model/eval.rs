@@ -207,7 +207,7 @@ impl CExpr {
             }
             other => other.fold_indices(),
         };
-        folded.to_const_if_independent()
+        folded.into_const_if_independent()
     }
 
     #[inline(never)]
@@ -240,7 +240,7 @@ impl CExpr {
     }
 
     #[inline(never)]
-    fn to_const_if_independent(self) -> CExpr {
+    fn into_const_if_independent(self) -> CExpr {
         if self.is_state_independent() {
             if let Ok(v) = self.eval(&[], &[]) {
                 return CExpr::Const(v);

@@ -63,11 +63,11 @@ pub fn plan_game(automata: usize, tokens: usize, seed: u64) -> (String, i64) {
     for k in 0..automata {
         let mut states = Vec::new();
         let mut edges = Vec::new();
-        for j in 0..tokens {
+        for (j, worst) in phase_worst.iter_mut().enumerate() {
             let lb = rng.gen_range(1..=5i64);
             let ub = lb + rng.gen_range(0..=5i64);
             let controllable = rng.gen_bool(0.5);
-            phase_worst[j] = phase_worst[j].max(if controllable { lb } else { ub });
+            *worst = (*worst).max(if controllable { lb } else { ub });
             states.push(format!("idle{j}"));
             states.push(format!("run{j} {{ c{k} <= {ub} }}"));
             let ready: Vec<String> = idx.iter().map(|v| format!("{v} >= {j}")).collect();
