@@ -28,15 +28,15 @@
 //!
 //! | relation | constraints |
 //! |---|---|
-//! | `start_before_start [l,u]`, `starts_before [l,u]` | B.s − A.s ∈ [l,u] |
-//! | `start_before_end [l,u]` | B.e − A.s ∈ [l,u] |
-//! | `end_before_start [l,u]`, `before [l,u]` | B.s − A.e ∈ [l,u] |
-//! | `end_before_end [l,u]` | B.e − A.e ∈ [l,u] |
-//! | `after [l,u]` | A.s − B.e ∈ [l,u] |
-//! | `meets` / `met_by` | B.s − A.e = 0 / A.s − B.e = 0 |
-//! | `during [a,b] [c,d]` | A.s − B.s ∈ [a,b], B.e − A.e ∈ [c,d] |
-//! | `contains [a,b] [c,d]` | B.s − A.s ∈ [a,b], A.e − B.e ∈ [c,d] |
-//! | `equals` | B.s − A.s = 0, B.e − A.e = 0 |
+//! | `start_before_start [l,u]`, `starts_before [l,u]` | `B.s − A.s ∈ [l,u]` |
+//! | `start_before_end [l,u]` | `B.e − A.s ∈ [l,u]` |
+//! | `end_before_start [l,u]`, `before [l,u]` | `B.s − A.e ∈ [l,u]` |
+//! | `end_before_end [l,u]` | `B.e − A.e ∈ [l,u]` |
+//! | `after [l,u]` | `A.s − B.e ∈ [l,u]` |
+//! | `meets` / `met_by` | `B.s − A.e = 0 / A.s − B.e = 0` |
+//! | `during [a,b] [c,d]` | `A.s − B.s ∈ [a,b], B.e − A.e ∈ [c,d]` |
+//! | `contains [a,b] [c,d]` | `B.s − A.s ∈ [a,b], A.e − B.e ∈ [c,d]` |
+//! | `equals` | `B.s − A.s = 0, B.e − A.e = 0` |
 //!
 //! The export writes every relation as one of the four primitive `x_before_y` forms, and
 //! numbers tokens by their global [`TokenId`].
