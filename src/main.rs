@@ -732,7 +732,12 @@ fn run(cli: Cli) -> ExitCode {
         Command::Execute { controller } => {
             use keen::exec::ExecuteError;
             let stdin = std::io::stdin();
-            match keen::exec::execute_command(&controller, stdin.lock(), std::io::stdout().lock()) {
+            match keen::exec::execute_command(
+                &controller,
+                stdin.lock(),
+                std::io::stdout().lock(),
+                std::io::stderr(),
+            ) {
                 Ok(code) => ExitCode::from(code),
                 Err(ExecuteError::Output(e)) => output::stdout_failed(&e),
                 Err(e @ ExecuteError::Controller(_)) => {

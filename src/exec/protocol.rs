@@ -80,12 +80,70 @@ pub enum ExecuteError {
     Output(#[source] std::io::Error),
 }
 
+/// What the input said so far, to refuse a line that contradicts an earlier one.
+#[derive(Default)]
+struct Said {
+    /// The latest time the input gave (a `now` or an observation's time), and its line.
+    clock: Option<(i64, usize)>,
+    /// Each observed event (token and end): its time, kind and line.
+    observed:
+        std::collections::HashMap<(u32, planner::plan::Endpoint), (i64, ObservationKind, usize)>,
+}
+
+impl Said {
+    /// Why `{"now": t}` on line `n` contradicts an earlier line: the clock went back.
+    fn clock_back(&self, t: i64) -> Option<String> {
+        let (c, m) = self.clock?;
+        (t < c).then(|| format!("the clock went back: now {t}, but line {m} said {c}"))
+    }
+
+    /// Why observing `kind` of `token` at `time` contradicts an earlier line: the same event
+    /// was already observed (at another time, or as another kind, or even the same again).
+    fn contradiction(&self, kind: ObservationKind, token: u32, time: i64) -> Option<String> {
+        let &(t, k, m) = self.observed.get(&(token, end_of(kind)))?;
+        Some(if (t, k) == (time, kind) {
+            format!(
+                "token {token} {} at {t} already observed on line {m}",
+                kind_name(k)
+            )
+        } else {
+            format!(
+                "contradicts line {m}: token {token} {} at {t}",
+                kind_name(k)
+            )
+        })
+    }
+
+    fn tick(&mut self, time: i64, line: usize) {
+        if self.clock.is_none_or(|(c, _)| time > c) {
+            self.clock = Some((time, line));
+        }
+    }
+}
+
+fn kind_name(k: ObservationKind) -> &'static str {
+    match k {
+        ObservationKind::Started => "started",
+        ObservationKind::Ended => "ended",
+        ObservationKind::WindowOpened => "window_opened",
+        ObservationKind::WindowClosed => "window_closed",
+    }
+}
+
 /// `keen execute`: reads observations from `input`, writes commands to `output`, until EOF
-/// (exit 0), the plan is done (exit 0) or an observation breaks the plan (exit 1).
+/// (exit 0), the plan is done (exit 0) or an observation breaks the plan (exit 1). Warnings
+/// (a line that is not UTF-8, ignored) go to `diagnostics`; failing to write them is not
+/// an error of the session.
+///
+/// A line the executive cannot take is answered with an `error` naming the line and
+/// ignored, the session goes on: not JSON, no such token, a clock that goes back, an
+/// observation of an event already observed (at another time: a contradiction; the first
+/// observation stands).
 pub fn execute(
     controller: &Controller,
-    input: impl BufRead,
+    mut input: impl BufRead,
     mut output: impl Write,
+    mut diagnostics: impl Write,
 ) -> Result<u8, ExecuteError> {
     let k = controller.ticks_per_unit();
     let origin = controller.plan().origin;
@@ -102,12 +160,13 @@ pub fn execute(
     // Answers with the step at `tick`: commands, then what to wait for.
     let answer = |exec: &mut Executive,
                   out: &mut dyn Write,
-                  tick: i64|
+                  tick: i64,
+                  line: Option<usize>|
      -> Result<Option<u8>, ExecuteError> {
         loop {
             match exec.step(tick) {
                 Err(r) => {
-                    say(out, json!({"rejected": r}))?;
+                    say(out, json!({"rejected": r, "line": line}))?;
                     return Ok(Some(exit::NEGATIVE));
                 }
                 Ok(Step::Act { commands }) => {
@@ -135,16 +194,30 @@ pub fn execute(
             }
         }
     };
-    if let Some(code) = answer(&mut exec, &mut output, 0)? {
+    if let Some(code) = answer(&mut exec, &mut output, 0, None)? {
         return Ok(code);
     }
-    for (n, line) in input.lines().enumerate() {
-        let line = line.map_err(ExecuteError::Input)?;
+    let mut said = Said::default();
+    let mut bytes = Vec::new();
+    for n in 1.. {
+        bytes.clear();
+        if input
+            .read_until(b'\n', &mut bytes)
+            .map_err(ExecuteError::Input)?
+            == 0
+        {
+            break;
+        }
+        let Ok(line) = std::str::from_utf8(&bytes) else {
+            // Not even an error line can quote it; the session goes on.
+            let _ = writeln!(diagnostics, "warning: line {n}: not UTF-8, ignored");
+            continue;
+        };
         if line.trim().is_empty() {
             continue;
         }
-        let err = |msg: String| json!({"error": format!("line {}: {msg}", n + 1)});
-        let parsed: Input = match serde_json::from_str(&line) {
+        let err = |msg: String| json!({"error": format!("line {n}: {msg}")});
+        let parsed: Input = match serde_json::from_str(line) {
             Ok(i) => i,
             Err(e) => {
                 say(&mut output, err(e.to_string()))?;
@@ -158,18 +231,25 @@ pub fn execute(
                 time: Some(time),
                 now: None,
             } => {
+                let Some(p) = controller.point_of(TokenId(token), end_of(kind)) else {
+                    say(&mut output, err(format!("no token {token} in the plan")))?;
+                    continue;
+                };
+                if let Some(why) = said.contradiction(kind, token, time) {
+                    say(&mut output, err(why))?;
+                    continue;
+                }
                 let obs = Observation {
                     kind,
                     token: TokenId(token),
                     time,
                 };
                 if let Err(r) = exec.observe(obs) {
-                    say(&mut output, json!({"rejected": r}))?;
+                    say(&mut output, json!({"rejected": r, "line": n}))?;
                     return Ok(exit::NEGATIVE);
                 }
-                let p = controller
-                    .point_of(obs.token, end_of(kind))
-                    .expect("observed token exists");
+                said.observed.insert((token, end_of(kind)), (time, kind, n));
+                said.tick(time, n);
                 exec.tick_of(p, time).expect("checked by observe")
             }
             Input {
@@ -177,13 +257,23 @@ pub fn execute(
                 token: None,
                 time: None,
                 now: Some(t),
-            } => match t.checked_sub(origin).and_then(|d| d.checked_mul(k)) {
-                Some(tick) => tick.max(exec.now()),
-                None => {
-                    say(&mut output, err(format!("time {t} out of range")))?;
+            } => {
+                if let Some(why) = said.clock_back(t) {
+                    say(&mut output, err(why))?;
                     continue;
                 }
-            },
+                match t.checked_sub(origin).and_then(|d| d.checked_mul(k)) {
+                    Some(tick) => {
+                        said.tick(t, n);
+                        // The executive's clock may be past `t` by a reaction's ticks.
+                        tick.max(exec.now())
+                    }
+                    None => {
+                        say(&mut output, err(format!("time {t} out of range")))?;
+                        continue;
+                    }
+                }
+            }
             _ => {
                 say(
                     &mut output,
@@ -195,7 +285,7 @@ pub fn execute(
                 continue;
             }
         };
-        if let Some(code) = answer(&mut exec, &mut output, tick)? {
+        if let Some(code) = answer(&mut exec, &mut output, tick, Some(n))? {
             return Ok(code);
         }
     }
@@ -209,13 +299,14 @@ fn end_of(kind: ObservationKind) -> planner::plan::Endpoint {
     }
 }
 
-/// `keen execute --controller C`: loads the controller and runs [`execute`] on `input` and
-/// `output` (the binary's stdin and stdout).
+/// `keen execute --controller C`: loads the controller and runs [`execute`] on `input`,
+/// `output` and `diagnostics` (the binary's stdin, stdout and stderr).
 pub fn execute_command(
     controller: &std::path::Path,
     input: impl BufRead,
     output: impl Write,
+    diagnostics: impl Write,
 ) -> Result<u8, ExecuteError> {
     let c = load(controller).map_err(ExecuteError::Controller)?;
-    execute(&c, input, output)
+    execute(&c, input, output, diagnostics)
 }
