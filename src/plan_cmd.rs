@@ -334,6 +334,42 @@ fn game_route(
     Ok((value, text, g.game))
 }
 
+/// What `keen verify` concludes from its parts.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+struct Judgement {
+    /// DC: `None` when unknown within limits.
+    dc: Option<bool>,
+    /// Whether native and game agree, when both decided.
+    agree: Option<bool>,
+    /// Exit code.
+    code: u8,
+}
+
+/// The judgement from validity, the native verdict (`None`: not run) and the game's (`None`:
+/// not run, `Some(None)`: unknown within limits). A route saying not DC decides (the native
+/// check is exact, a lost game is a counter-strategy); a disagreement is not DC (a BUG).
+fn judge(valid: bool, native: Option<bool>, game: Option<Option<bool>>) -> Judgement {
+    let agree = match (native, game) {
+        (Some(n), Some(Some(g))) => Some(n == g),
+        _ => None,
+    };
+    let says_no = native == Some(false) || game == Some(Some(false));
+    let dc = if says_no {
+        Some(false)
+    } else if game == Some(None) {
+        None
+    } else {
+        Some(true)
+    };
+    let code = match dc {
+        _ if !valid => exit::NEGATIVE,
+        Some(true) => exit::OK,
+        Some(false) => exit::NEGATIVE,
+        None => exit::LIMIT,
+    };
+    Judgement { dc, agree, code }
+}
+
 /// `keen verify`: validate a plan file against its domain and problem (independent
 /// validator), and judge its dynamic controllability by the routes of `req.dc`.
 ///
@@ -392,11 +428,9 @@ pub fn verify_command(req: &VerifyRequest) -> CommandOutput {
         Some(Verdict::Unknown) => Some(None),
         None => None,
     };
-    let agree = match (native_dc, game_dc) {
-        (Some(n), Some(Some(g))) => Some(n == g),
-        _ => None,
-    };
+    let Judgement { dc, agree, code } = judge(report.is_valid(), native_dc, game_dc);
     let disagree = agree == Some(false);
+    let says_no = dc == Some(false);
     if disagree {
         stderr.push_str(&format!(
             "error: BUG: the DC routes disagree: native says {}, the game says {}. One of them is wrong; please report it with the plan, domain and problem.\n",
@@ -404,22 +438,6 @@ pub fn verify_command(req: &VerifyRequest) -> CommandOutput {
             if game_dc == Some(Some(true)) { "winning" } else { "losing" },
         ));
     }
-    let says_no = native_dc == Some(false) || game_dc == Some(Some(false));
-    let unknown = game_dc == Some(None);
-    let dc = if disagree || says_no {
-        Some(false)
-    } else if unknown {
-        None
-    } else {
-        Some(true)
-    };
-    let code = if disagree || says_no || !report.is_valid() {
-        exit::NEGATIVE
-    } else if unknown {
-        exit::LIMIT
-    } else {
-        exit::OK
-    };
     if !req.explain && says_no && !disagree {
         text.push_str("(--explain prints the native conflict and the game's counter-strategy)\n");
     }
@@ -452,5 +470,47 @@ pub fn verify_command(req: &VerifyRequest) -> CommandOutput {
         code,
         stdout,
         stderr,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn verify_judges_by_every_route_it_ran() {
+        let j = |valid, native, game| judge(valid, native, game);
+        let ok = |dc, agree, code| Judgement { dc, agree, code };
+        // Both agree.
+        assert_eq!(
+            j(true, Some(true), Some(Some(true))),
+            ok(Some(true), Some(true), exit::OK)
+        );
+        assert_eq!(
+            j(true, Some(false), Some(Some(false))),
+            ok(Some(false), Some(true), exit::NEGATIVE)
+        );
+        // A disagreement, either way, is never DC.
+        for (n, g) in [(true, false), (false, true)] {
+            assert_eq!(
+                j(true, Some(n), Some(Some(g))),
+                ok(Some(false), Some(false), exit::NEGATIVE)
+            );
+        }
+        // The game unknown: the native "no" decides, a native "yes" is not enough.
+        assert_eq!(
+            j(true, Some(false), Some(None)),
+            ok(Some(false), None, exit::NEGATIVE)
+        );
+        assert_eq!(j(true, Some(true), Some(None)), ok(None, None, exit::LIMIT));
+        assert_eq!(j(true, None, Some(None)), ok(None, None, exit::LIMIT));
+        // One route alone.
+        assert_eq!(j(true, Some(true), None), ok(Some(true), None, exit::OK));
+        assert_eq!(
+            j(true, None, Some(Some(false))),
+            ok(Some(false), None, exit::NEGATIVE)
+        );
+        // An invalid plan fails whatever the routes say.
+        assert_eq!(j(false, Some(true), None).code, exit::NEGATIVE);
     }
 }
