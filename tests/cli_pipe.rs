@@ -68,6 +68,15 @@ fn every_subcommand_exits_quietly_when_stdout_is_closed() {
     ]);
     assert!(made.status.success(), "{made:?}");
     let model = tmp("model");
+    let stnu = tmp("net.stnu");
+    std::fs::write(
+        &stnu,
+        "ctg drive arrive [5, 20]\nreq arrive picture [0, 2]\n",
+    )
+    .unwrap();
+    let stnu = stnu.to_str().unwrap();
+    let controller2 = tmp("c2.json");
+    let controller2 = controller2.to_str().unwrap();
     let plan = plan.to_str().unwrap();
     let controller = controller.to_str().unwrap();
     let cases: Vec<(Vec<&str>, &[u8])> = vec![
@@ -136,6 +145,21 @@ fn every_subcommand_exits_quietly_when_stdout_is_closed() {
                 plan,
                 "--out",
                 model.to_str().unwrap(),
+            ],
+            b"",
+        ),
+        (vec!["dc", stnu, "--explain"], b""),
+        (
+            vec![
+                "synthesize",
+                "--domain",
+                &d,
+                "--problem",
+                &p,
+                "--plan",
+                plan,
+                "--out",
+                controller2,
             ],
             b"",
         ),
