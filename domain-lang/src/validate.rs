@@ -12,6 +12,7 @@
 //! | E0409 | the problem's windows, durations and relations contradict each other |
 //! | E0410 | a cycle of zero-duration values with no way out (a timeline entering it can never advance) |
 //! | E0411 | a fact's or goal's duration window excludes every duration of its value |
+//! | E0412 | a fact's (or observation's) start or end window lies outside `[origin, horizon]` |
 //! | W0401 | a value cannot be reached on a timeline from the timeline's facts |
 //! | W0402 | (no problem) a value has no predecessor: it can only start a timeline |
 //! | W0403 | a value has no successor: a token of it must last until the horizon |
@@ -19,7 +20,7 @@
 //! | W0405 | an uncontrollable value without upper duration bound |
 //! | W0407 | a synchronization target that no relation constrains |
 //! | W0410 | a cycle of zero-duration values (a timeline may loop in it without time passing) |
-//! | W0412 | a fact's or goal's window lies outside `[origin, horizon]` |
+//! | W0412 | a goal's start or end window lies outside `[origin, horizon]` (no plan reaches it) |
 //! | W0414 | a resource component type (accepted, but not supported by the planner) |
 
 use crate::diagnostic::{Diagnostic, Span};
@@ -381,14 +382,24 @@ impl Validator<'_> {
             }
             let outside = |w: &Interval| w.intersect(&span).is_empty();
             if outside(&t.window.start) || outside(&t.window.end) {
-                self.out.problem.push(
+                // Facts are given, not planned: one outside the horizon is a malformed problem
+                // (PLATINUm rejects it); a goal there is merely unreachable.
+                let d = if t.kind == TokenKind::Goal {
                     Diagnostic::warning(
                         "W0412",
-                        format!("`{}` lies outside the horizon {span}", t.label),
+                        format!("goal `{}` lies outside the horizon {span}", t.label),
                         t.span,
                     )
-                    .with_label(format!("start {} end {}", t.window.start, t.window.end)),
-                );
+                } else {
+                    Diagnostic::error(
+                        "E0412",
+                        format!("fact `{}` lies outside the horizon {span}", t.label),
+                        t.span,
+                    )
+                };
+                self.out
+                    .problem
+                    .push(d.with_label(format!("start {} end {}", t.window.start, t.window.end)));
             }
             let (s, e) = (point(id, Point::Start), point(id, Point::End));
             g.add(0, s, t.window.start);

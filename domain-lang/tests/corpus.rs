@@ -1,5 +1,5 @@
 //! Conformance: every DDL.3 domain and problem of the shared corpus is accepted with zero
-//! errors (each `.pdl` with the `.ddl` of the same folder whose DOMAIN name it names), and
+//! errors, except the problems PLATINUm rejects too (each `.pdl` with the `.ddl` of the same folder whose DOMAIN name it names), and
 //! lowers to the model the files describe.
 
 mod syntax_support;
@@ -86,11 +86,22 @@ fn every_corpus_domain_and_problem_is_accepted() {
         accept(d, None);
         by_name.insert(name, d.clone());
     }
+    // Problems PLATINUm rejects too, with the error that says why.
+    let rejected = [("gecko__gecko_2g.pdl", "E0412")];
     for p in &pdls {
         let name = domain_name(&read(p)).unwrap_or_else(|| panic!("{}: no PROBLEM", p.display()));
         let d = by_name
             .get(&name)
             .unwrap_or_else(|| panic!("{}: no .ddl declares DOMAIN {name}", p.display()));
+        let file = p.file_name().and_then(|f| f.to_str()).unwrap_or("");
+        if let Some((_, code)) = rejected.iter().find(|r| r.0 == file) {
+            let a = analyze(&read(d), Some(&read(p)));
+            assert!(
+                a.diagnostics.problem.iter().any(|x| x.code == *code),
+                "{file}: expected {code}"
+            );
+            continue;
+        }
         let (_, prob) = accept(d, Some(p));
         let prob = prob.expect("problem without errors");
         assert!(!prob.tokens.is_empty(), "{}: no tokens", p.display());

@@ -14,6 +14,10 @@
 //!   same external flag; planned timelines cover `[origin, horizon]` (first start entailed at
 //!   the origin, last end entailed at or after the horizon: the horizon never cuts a token short,
 //!   whatever nature does) and consecutive tokens share their time point (or are entailed equal);
+//!   nothing the plan commits to leaves the horizon: every token of a planned timeline ends
+//!   inside `[origin, horizon]` in every schedule, except the last one when it is `planned`
+//!   (the filler that covers the horizon), which must start inside it (PLATINUm keeps every
+//!   token inside; keen lets the covering filler run on so that nature is never cut short);
 //! - **values**: each token's value belongs to its timeline's type, with one parameter per
 //!   declared parameter, each inside its type, and the value's controllability (external
 //!   timelines: uncontrollable);
@@ -83,6 +87,15 @@ pub enum ViolationKind {
     Problem,
     /// A construct the planner does not support (resources).
     Unsupported,
+}
+
+fn role_name(r: TokenRole) -> &'static str {
+    match r {
+        TokenRole::Fact => "fact",
+        TokenRole::Goal => "goal",
+        TokenRole::Planned => "planned token",
+        TokenRole::Observation => "observation",
+    }
 }
 
 /// One precise violation.
@@ -437,6 +450,35 @@ impl Checker<'_> {
                     rule: None,
                     message: format!("last token of {} ends in {} (relative to the origin), not surely at or after the horizon {h}", tl.qualified_name(), PlanInterval(e)),
                 });
+            }
+            // Nothing the plan commits to ends after the horizon; only the last token, when the
+            // planner added it, may run past it: it is the filler that covers the horizon.
+            let inside = Interval::finite(0, h);
+            let n = tl.tokens.len();
+            for (k, t) in tl.tokens.iter().enumerate() {
+                let covering = k + 1 == n && t.role == TokenRole::Planned;
+                let (what, x) = if covering {
+                    ("starts", t.start)
+                } else {
+                    ("ends", t.end)
+                };
+                let w = self.dist.implied(origin, x);
+                if !inside.includes(&w) {
+                    self.out.push(Violation {
+                        kind: ViolationKind::Horizon,
+                        token: Some(t.id),
+                        rule: t.label.clone(),
+                        message: format!(
+                            "{} {} #{} on {} {what} in {} (relative to the origin), not surely \
+                             inside the horizon [0, {h}]",
+                            role_name(t.role),
+                            t.value,
+                            t.id.0,
+                            tl.qualified_name(),
+                            PlanInterval(w)
+                        ),
+                    });
+                }
             }
         }
         for (ti, tl) in self.plan.timelines.iter().enumerate() {

@@ -63,7 +63,6 @@ fn corpus_problems() {
             "europa-rover__europa-rover-2task.pdl",
             "found dc=true",
         ),
-        ("gecko__gecko.ddl", "gecko__gecko_2g.pdl", "found dc=true"),
         (
             "AIJ_EXP_FbT__AIJ_EXP_T10_S20_U10.ddl",
             "AIJ_EXP_FbT__AIJ_EXP_T10_S20_U10.pdl",
@@ -79,6 +78,22 @@ fn corpus_problems() {
     for ((_, p, want), got) in cases.iter().zip(&report) {
         assert!(got.contains(want), "{p}: expected {want}, got {got}");
     }
+}
+
+/// Its facts end at 500 with the horizon at 100: facts are given, so the problem is malformed
+/// (PLATINUm rejects it when it sets the problem up), not planned past the horizon.
+#[test]
+fn gecko_2g_states_facts_outside_its_horizon() {
+    let Some(dir) = common::corpus() else { return };
+    let dir = dir.join("ddl3");
+    let read = |f: &str| std::fs::read_to_string(dir.join(f)).unwrap();
+    let e = domain_lang::lower::load(
+        &read("gecko__gecko.ddl"),
+        Some(&read("gecko__gecko_2g.pdl")),
+    )
+    .expect_err("facts outside the horizon");
+    let shown = e.to_string();
+    assert!(shown.contains("E0412") && shown.contains("`f2`"), "{shown}");
 }
 
 #[test]

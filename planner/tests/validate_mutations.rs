@@ -98,16 +98,24 @@ fn shifting_a_window_is_caught() {
 
 #[test]
 fn loosening_a_synchronization_link_is_caught() {
-    let (d, p, mut plan) = rover("p1-w1-f10");
-    // Remove every requirement link between Communicating and the Visible window: the
+    // Three windows: the last one does not reach the horizon alone, so the horizon and the
+    // windows do not entail C5 without the rule's links (with one window reaching the horizon,
+    // Communicating ending inside the horizon would be inside it anyway).
+    let (d, p, mut plan) = rover("p1-w3-f10");
+    // Remove every requirement link between Communicating and the Visible windows: the
     // network no longer entails C5 (communicate while visible).
     let (ti, k) = find(&plan, "Communicating");
     let c = plan.timelines[ti].tokens[k].clone();
-    let (vi, vk) = find(&plan, "Visible");
-    let v = plan.timelines[vi].tokens[vk].clone();
+    let visible: Vec<planner::plan::TimePointId> = plan
+        .timelines
+        .iter()
+        .flat_map(|t| &t.tokens)
+        .filter(|t| t.value == "Visible")
+        .flat_map(|t| [t.start, t.end])
+        .collect();
     let touches = |x: planner::plan::TimePointId, y: planner::plan::TimePointId| {
-        ([c.start, c.end].contains(&x) && [v.start, v.end].contains(&y))
-            || ([c.start, c.end].contains(&y) && [v.start, v.end].contains(&x))
+        ([c.start, c.end].contains(&x) && visible.contains(&y))
+            || ([c.start, c.end].contains(&y) && visible.contains(&x))
     };
     plan.network.requirements.retain(|l| !touches(l.from, l.to));
     let ks = kinds(&d, &p, &plan);

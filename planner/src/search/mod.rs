@@ -34,6 +34,15 @@
 //! independently. (Issue 14 replaces the back-to-back layout by declared windows with nature's
 //! fillers in the gaps; each of nature's points there gets its link by the same rule.)
 //!
+//! **Horizon.** Nothing the plan commits to leaves `[origin, horizon]`: every fact, goal,
+//! expanded target and filler ends inside it; only the last token of a planned timeline, when
+//! the search adds it to cover the horizon, may run on past it (so that nature's durations are
+//! never cut short), and it starts inside it. When a committed token ends a timeline, it ends
+//! exactly at the horizon. The search STN bounds each committed end as soon as the token exists
+//! (so the search prunes); the plan states the bound once per timeline (the covering filler's
+//! start, or the committed last end), which implies the others along the timeline. PLATINUm
+//! keeps every token inside; a fact outside the horizon is [`PlanningError::FactOutsideHorizon`].
+//!
 //! **Flaws and resolvers**, in the order they are picked:
 //! 1. *placement* of an unscheduled token (a fact, goal, or expanded target): one branch per
 //!    open gap of its timeline, left to right (earliest first). Placing also posts the least
@@ -199,6 +208,22 @@ pub enum PlanningError {
         after: Option<String>,
         /// Why its window and duration cannot be stated.
         why: String,
+    },
+    /// A fact (or observation) of the problem whose start or end window has no point inside
+    /// `[origin, horizon]`: facts are given, so such a problem is malformed (PLATINUm rejects it
+    /// too), not an answer about plans.
+    #[error("fact `{label}` lies outside the horizon [{origin}, {horizon}]: it starts in {start} and ends in {end}")]
+    FactOutsideHorizon {
+        /// The fact's label.
+        label: String,
+        /// Its start window, as written.
+        start: String,
+        /// Its end window, as written.
+        end: String,
+        /// The problem's origin.
+        origin: i64,
+        /// The problem's horizon.
+        horizon: i64,
     },
     /// A broken invariant of the planner itself (a bug).
     #[error("internal error: {0}")]
@@ -559,6 +584,14 @@ impl Search<'_> {
         self.stn_post(x, y, b)
     }
 
+    /// A committed token (a fact, a goal, an expanded target) ends inside the horizon: only
+    /// the filler the search adds to cover the horizon may run past it (module docs,
+    /// *Horizon*). Search STN only: the plan states it once per timeline (see `fill`).
+    fn within_horizon(&mut self, end: u32) -> Result<bool, Stop> {
+        let h = self.p.horizon - self.p.origin;
+        self.stn_post(ORIGIN, end, Interval::finite(0, h))
+    }
+
     fn new_token(
         &mut self,
         st: &mut State,
@@ -599,7 +632,8 @@ impl Search<'_> {
             ub: Bound::Finite(self.p.horizon - self.p.origin),
         };
         // Starts inside the horizon (search STN only: the plan gets this through its
-        // timelines); the last token of a timeline may end after the horizon.
+        // timelines). Ends are bounded by the caller: only the filler that covers the horizon
+        // may end after it (see `within_horizon`).
         if !self.stn_post(ORIGIN, start, horizon)?
             || !self.stn_post(ORIGIN, end, Interval::NON_NEGATIVE)?
         {
@@ -672,6 +706,20 @@ impl Search<'_> {
                 ub: sh(i.ub),
             }
         };
+        let span = Interval::finite(p.origin, p.horizon);
+        if let Some(pt) = p.tokens.iter().find(|pt| {
+            pt.kind != TokenKind::Goal
+                && (pt.window.start.intersect(&span).is_empty()
+                    || pt.window.end.intersect(&span).is_empty())
+        }) {
+            return Err(Stop::Error(PlanningError::FactOutsideHorizon {
+                label: pt.label.clone(),
+                start: pt.window.start.to_string(),
+                end: pt.window.end.to_string(),
+                origin: p.origin,
+                horizon: p.horizon,
+            }));
+        }
         let mut obs: Vec<Vec<usize>> = vec![Vec::new(); ntl];
         let mut obs_link: Vec<usize> = vec![usize::MAX; p.tokens.len()];
         let mut places: Vec<u32> = Vec::new();
@@ -704,6 +752,9 @@ impl Search<'_> {
             }
             let (s, e) = (st.toks[idx as usize].start, st.toks[idx as usize].end);
             let v = &d.values[pt.value];
+            if !self.within_horizon(e)? {
+                return Ok(None);
+            }
             if !self.require(ORIGIN, s, shift(pt.window.start))?
                 || !self.require(ORIGIN, e, shift(pt.window.end))?
             {
@@ -1177,6 +1228,9 @@ impl Search<'_> {
                         else {
                             return Ok(false);
                         };
+                        if !s.within_horizon(st.toks[c as usize].end)? {
+                            return Ok(false);
+                        }
                         c
                     }
                 };
@@ -1445,14 +1499,26 @@ impl Search<'_> {
             }
             None => {
                 let e = prev_end.expect("a horizon or empty gap has a token");
-                if !self.require(
-                    ORIGIN,
-                    e,
-                    Interval {
-                        lb: Bound::Finite(h),
-                        ub: Bound::PosInf,
-                    },
-                )? {
+                // The plan states the horizon once per timeline: the covering filler starts
+                // inside it (every earlier token then ends inside it too), or, without a
+                // filler, the committed last token ends exactly at it.
+                let last_ends = match chain.last() {
+                    Some(&f) => {
+                        if !self.require(
+                            ORIGIN,
+                            st.toks[f as usize].start,
+                            Interval::finite(0, h),
+                        )? {
+                            return Ok(false);
+                        }
+                        Interval {
+                            lb: Bound::Finite(h),
+                            ub: Bound::PosInf,
+                        }
+                    }
+                    None => Interval::finite(h, h),
+                };
+                if !self.require(ORIGIN, e, last_ends)? {
                     return Ok(false);
                 }
             }
