@@ -895,19 +895,85 @@ impl Search<'_> {
         }
     }
 
-    fn dfs(&mut self, mut st: State) -> Result<Option<(Plan, bool)>, Stop> {
-        self.stats.nodes += 1;
-        self.check_limits()?;
+    /// Depth-first search over the choice points, iterative: an explicit stack of choice
+    /// points over the undo trail (STN levels and the plan logs), so that the depth of the
+    /// search is bounded by memory, not by the thread's stack. Each frame keeps its node's
+    /// state for the alternatives still to try, and gives it to its last one (no copy).
+    fn dfs(&mut self, st: State) -> Result<Option<(Plan, bool)>, Stop> {
+        let mut stack: Vec<Frame> = Vec::new();
+        let mut current = Some(st);
+        loop {
+            if let Some(st) = current.take() {
+                self.stats.nodes += 1;
+                self.check_limits()?;
+                match self.expand(st)? {
+                    Expand::Next(st) => {
+                        current = Some(st);
+                        continue;
+                    }
+                    Expand::Found(plan, dc) => return Ok(Some((plan, dc))),
+                    Expand::Fail => {}
+                    Expand::Choose(st, mut alts) => {
+                        alts.reverse();
+                        stack.push(Frame {
+                            st: Some(st),
+                            alts,
+                            trail: None,
+                        });
+                    }
+                }
+            }
+            // Back to the newest choice point: undo its last alternative, try the next one.
+            loop {
+                let Some(top) = stack.last_mut() else {
+                    return Ok(None);
+                };
+                if let Some((links, contingents, rels)) = top.trail.take() {
+                    self.stn.pop();
+                    self.links.truncate(links);
+                    self.contingents.truncate(contingents);
+                    self.rels.truncate(rels);
+                    self.stats.backtracks += 1;
+                }
+                let Some(alt) = top.alts.pop() else {
+                    stack.pop();
+                    continue;
+                };
+                let mut next = if top.alts.is_empty() {
+                    top.st.take().ok_or_else(|| {
+                        Stop::Error(PlanningError::Internal(
+                            "a choice point without its state".into(),
+                        ))
+                    })?
+                } else {
+                    top.st.clone().ok_or_else(|| {
+                        Stop::Error(PlanningError::Internal(
+                            "a choice point without its state".into(),
+                        ))
+                    })?
+                };
+                self.stn.push();
+                top.trail = Some((self.links.len(), self.contingents.len(), self.rels.len()));
+                if self.apply(&mut next, alt)? {
+                    current = Some(next);
+                    break;
+                }
+            }
+        }
+    }
+
+    /// One node: the flaw it resolves and its resolvers (module docs, *Flaws and resolvers*).
+    fn expand(&mut self, mut st: State) -> Result<Expand, Stop> {
         // Fail first: a gap that can be completed in one way only, by fillers that trigger
         // synchronizations, is closed before anything else, so that those synchronizations
         // constrain the rest early.
         if let Some(gap) = self.forced_gap(&st) {
-            return self.complete_gap(st, gap);
+            return Ok(self.complete_gap(st, gap));
         }
         if let Some(flaw) = st.agenda.pop_front() {
             return match flaw {
-                Flaw::Place(t) => self.place(st, t),
-                Flaw::Justify(t) => self.justify(st, t),
+                Flaw::Place(t) => Ok(self.place(st, t)),
+                Flaw::Justify(t) => Ok(self.justify(st, t)),
                 Flaw::Target {
                     trigger,
                     rule,
@@ -917,43 +983,50 @@ impl Search<'_> {
             };
         }
         if let Some(gap) = self.first_gap(&st) {
-            return self.complete_gap(st, gap);
+            return Ok(self.complete_gap(st, gap));
         }
-        self.leaf(st)
+        Ok(match self.leaf(st)? {
+            Some((plan, dc)) => Expand::Found(plan, dc),
+            None => Expand::Fail,
+        })
     }
 
-    /// Try one branch: clone, mutate under an STN level, recurse.
-    fn branch(
-        &mut self,
-        st: &State,
-        apply: &mut dyn FnMut(&mut Self, &mut State) -> Result<bool, Stop>,
-    ) -> Result<Option<(Plan, bool)>, Stop> {
-        self.stn.push();
-        let logs = (self.links.len(), self.contingents.len(), self.rels.len());
-        let mut next = st.clone();
-        let r = match apply(self, &mut next) {
-            Ok(true) => self.dfs(next),
-            Ok(false) => Ok(None),
-            Err(e) => Err(e),
-        };
-        self.stn.pop();
-        self.links.truncate(logs.0);
-        self.contingents.truncate(logs.1);
-        self.rels.truncate(logs.2);
-        if matches!(r, Ok(None)) {
-            self.stats.backtracks += 1;
+    /// Apply one resolver to (a copy of) its node's state; false when it fails at once.
+    fn apply(&mut self, st: &mut State, alt: Alt) -> Result<bool, Stop> {
+        match alt {
+            Alt::Place { t, k } => self.place_at(st, t, k),
+            Alt::Rule { t, rule } => {
+                // Constraints on the trigger alone.
+                if !self.post_rule(st, t, rule, &[], None)? {
+                    return Ok(false);
+                }
+                st.agenda.push_front(Flaw::Target {
+                    trigger: t,
+                    rule,
+                    assigned: Vec::new(),
+                    created: Vec::new(),
+                });
+                Ok(true)
+            }
+            Alt::Target {
+                trigger,
+                rule,
+                assigned,
+                created,
+                with,
+            } => self.assign_target(st, trigger, rule, assigned, created, with),
+            Alt::Fill { tl, gap, path } => self.fill(st, tl, gap, &path),
         }
-        r
     }
 
     fn gap_lb(&self, a: ValueId, b: ValueId) -> Option<i64> {
         self.gapmin[a.index()][b.index()]
     }
 
-    fn place(&mut self, st: State, t: u32) -> Result<Option<(Plan, bool)>, Stop> {
-        let tok = st.toks[t as usize].clone();
+    fn place(&mut self, st: State, t: u32) -> Expand {
+        let tok = &st.toks[t as usize];
         if tok.placed {
-            return self.dfs(st);
+            return Expand::Next(st);
         }
         let tl = tok.tl.index();
         let n = st.seq[tl].len();
@@ -966,88 +1039,73 @@ impl Search<'_> {
             })
             .collect();
         self.order(&mut positions);
-        for k in positions {
-            let r = self.branch(&st, &mut |s, st| {
-                let tl = tok.tl.index();
-                let prev = (k > 0).then(|| st.seq[tl][k - 1]);
-                let next = (k < st.seq[tl].len()).then(|| st.seq[tl][k]);
-                if let Some(a) = prev {
-                    let a = &st.toks[a as usize];
-                    let Some(g) = s.gap_lb(a.value, tok.value) else {
-                        return Ok(false);
-                    };
-                    if !s.stn_post(
-                        a.end,
-                        tok.start,
-                        Interval {
-                            lb: Bound::Finite(g),
-                            ub: Bound::PosInf,
-                        },
-                    )? {
-                        return Ok(false);
-                    }
-                }
-                if let Some(b) = next {
-                    let b = &st.toks[b as usize];
-                    let Some(g) = s.gap_lb(tok.value, b.value) else {
-                        return Ok(false);
-                    };
-                    if !s.stn_post(
-                        tok.end,
-                        b.start,
-                        Interval {
-                            lb: Bound::Finite(g),
-                            ub: Bound::PosInf,
-                        },
-                    )? {
-                        return Ok(false);
-                    }
-                }
-                Rc::make_mut(&mut st.seq[tl]).insert(k, t);
-                if !st.seq[tl].is_empty() && st.seq[tl].len() > 1 {
-                    let at = k.min(st.joined[tl].len());
-                    Rc::make_mut(&mut st.joined[tl]).insert(at, false);
-                }
-                st.toks[t as usize].placed = true;
-                st.agenda.push_front(Flaw::Justify(t));
-                Ok(true)
-            })?;
-            if r.is_some() {
-                return Ok(r);
-            }
-        }
-        Ok(None)
+        let alts = positions.into_iter().map(|k| Alt::Place { t, k }).collect();
+        Expand::Choose(st, alts)
     }
 
-    fn justify(&mut self, st: State, t: u32) -> Result<Option<(Plan, bool)>, Stop> {
+    /// Place token `t` at position `k` of its timeline.
+    fn place_at(&mut self, st: &mut State, t: u32, k: usize) -> Result<bool, Stop> {
+        let (tl, value) = (st.toks[t as usize].tl.index(), st.toks[t as usize].value);
+        let (start, end) = (st.toks[t as usize].start, st.toks[t as usize].end);
+        let prev = (k > 0).then(|| st.seq[tl][k - 1]);
+        let next = (k < st.seq[tl].len()).then(|| st.seq[tl][k]);
+        if let Some(a) = prev {
+            let a = &st.toks[a as usize];
+            let Some(g) = self.gap_lb(a.value, value) else {
+                return Ok(false);
+            };
+            if !self.stn_post(
+                a.end,
+                start,
+                Interval {
+                    lb: Bound::Finite(g),
+                    ub: Bound::PosInf,
+                },
+            )? {
+                return Ok(false);
+            }
+        }
+        if let Some(b) = next {
+            let b = &st.toks[b as usize];
+            let Some(g) = self.gap_lb(value, b.value) else {
+                return Ok(false);
+            };
+            if !self.stn_post(
+                end,
+                b.start,
+                Interval {
+                    lb: Bound::Finite(g),
+                    ub: Bound::PosInf,
+                },
+            )? {
+                return Ok(false);
+            }
+        }
+        Rc::make_mut(&mut st.seq[tl]).insert(k, t);
+        if !st.seq[tl].is_empty() && st.seq[tl].len() > 1 {
+            let at = k.min(st.joined[tl].len());
+            Rc::make_mut(&mut st.joined[tl]).insert(at, false);
+        }
+        st.toks[t as usize].placed = true;
+        st.agenda.push_front(Flaw::Justify(t));
+        Ok(true)
+    }
+
+    fn justify(&mut self, st: State, t: u32) -> Expand {
         let tok = &st.toks[t as usize];
         if tok.role == TokenRole::Observation {
-            return self.dfs(st);
+            return Expand::Next(st);
         }
         let Some(sync) = self.d.synchronization(tok.tl, tok.value) else {
-            return self.dfs(st);
+            return Expand::Next(st);
         };
         let mut rules = self.d.synchronizations[sync].rules.clone();
         self.order(&mut rules);
-        for rule in rules {
-            let r = self.branch(&st, &mut |s, st| {
-                // Constraints on the trigger alone.
-                if !s.post_rule(st, t, rule, &[], None)? {
-                    return Ok(false);
-                }
-                st.agenda.push_front(Flaw::Target {
-                    trigger: t,
-                    rule,
-                    assigned: Vec::new(),
-                    created: Vec::new(),
-                });
-                Ok(true)
-            })?;
-            if r.is_some() {
-                return Ok(r);
-            }
-        }
-        Ok(None)
+        let alts = rules
+            .into_iter()
+            .map(|rule| Alt::Rule { t, rule })
+            .collect();
+        Expand::Choose(st, alts)
     }
 
     /// Post the rule's constraints that involve only the trigger and `assigned` and that
@@ -1152,7 +1210,7 @@ impl Search<'_> {
         rule: SyncRuleId,
         assigned: Vec<u32>,
         created: Vec<u32>,
-    ) -> Result<Option<(Plan, bool)>, Stop> {
+    ) -> Result<Expand, Stop> {
         let d = self.d;
         let r = &d.sync_rules[rule];
         let k = assigned.len();
@@ -1179,7 +1237,7 @@ impl Search<'_> {
                     st.agenda.push_back(Flaw::Place(c));
                 }
             }
-            return self.dfs(st);
+            return Ok(Expand::Next(st));
         }
         let tg = r.targets[k].clone();
         let mut cands: Vec<u32> = Vec::new();
@@ -1217,45 +1275,57 @@ impl Search<'_> {
         if tg.mode != TargetMode::Unify && !d.timelines[tg.timeline].external {
             options.push(None);
         }
-        for opt in options {
-            let assigned = assigned.clone();
-            let r = self.branch(&st, &mut |s, st| {
-                let c = match opt {
-                    Some(c) => c,
-                    None => {
-                        let Some(c) =
-                            s.new_token(st, tg.timeline, tg.value, None, TokenRole::Planned, None)?
-                        else {
-                            return Ok(false);
-                        };
-                        if !s.within_horizon(st.toks[c as usize].end)? {
-                            return Ok(false);
-                        }
-                        c
-                    }
+        let alts = options
+            .into_iter()
+            .map(|with| Alt::Target {
+                trigger,
+                rule,
+                assigned: assigned.clone(),
+                created: created.clone(),
+                with,
+            })
+            .collect();
+        Ok(Expand::Choose(st, alts))
+    }
+
+    /// The rule's next target is `with` (a new token when `None`).
+    fn assign_target(
+        &mut self,
+        st: &mut State,
+        trigger: u32,
+        rule: SyncRuleId,
+        mut assigned: Vec<u32>,
+        mut created: Vec<u32>,
+        with: Option<u32>,
+    ) -> Result<bool, Stop> {
+        let k = assigned.len();
+        let tg = &self.d.sync_rules[rule].targets[k];
+        let c = match with {
+            Some(c) => c,
+            None => {
+                let Some(c) =
+                    self.new_token(st, tg.timeline, tg.value, None, TokenRole::Planned, None)?
+                else {
+                    return Ok(false);
                 };
-                let mut now = assigned.clone();
-                now.push(c);
-                if !s.post_rule(st, trigger, rule, &now, Some(k as u32))? {
+                if !self.within_horizon(st.toks[c as usize].end)? {
                     return Ok(false);
                 }
-                let mut created = created.clone();
-                if opt.is_none() {
-                    created.push(c);
-                }
-                st.agenda.push_front(Flaw::Target {
-                    trigger,
-                    rule,
-                    assigned: now,
-                    created,
-                });
-                Ok(true)
-            })?;
-            if r.is_some() {
-                return Ok(r);
+                created.push(c);
+                c
             }
+        };
+        assigned.push(c);
+        if !self.post_rule(st, trigger, rule, &assigned, Some(k as u32))? {
+            return Ok(false);
         }
-        Ok(None)
+        st.agenda.push_front(Flaw::Target {
+            trigger,
+            rule,
+            assigned,
+            created,
+        });
+        Ok(true)
     }
 
     /// Whether the rule makes its target `k` start at or after the trigger's end.
@@ -1382,11 +1452,7 @@ impl Search<'_> {
         out
     }
 
-    fn complete_gap(
-        &mut self,
-        st: State,
-        (tl, gap): (usize, Gap),
-    ) -> Result<Option<(Plan, bool)>, Stop> {
+    fn complete_gap(&mut self, st: State, (tl, gap): (usize, Gap)) -> Expand {
         let tlid = TimelineId::from_index(tl);
         let (from, to) = match gap {
             Gap::Empty => (None, None),
@@ -1419,13 +1485,11 @@ impl Search<'_> {
             paths.sort_by_key(|p| (last_unc(p), p.len()));
         }
         self.order(&mut paths);
-        for path in paths {
-            let r = self.branch(&st, &mut |s, st| s.fill(st, tl, gap, &path))?;
-            if r.is_some() {
-                return Ok(r);
-            }
-        }
-        Ok(None)
+        let alts = paths
+            .into_iter()
+            .map(|path| Alt::Fill { tl, gap, path })
+            .collect();
+        Expand::Choose(st, alts)
     }
 
     /// Insert `path` fillers into the gap and join everything.
@@ -1740,6 +1804,50 @@ impl Search<'_> {
             .map_err(|e| Stop::Error(PlanningError::Temporal(format!("extracted network: {e}"))))?;
         Ok(plan)
     }
+}
+
+/// What a node leads to.
+enum Expand {
+    /// The flaw needed no choice: go on with the state.
+    Next(State),
+    /// Resolvers to try in order, each on a copy of the state.
+    Choose(State, Vec<Alt>),
+    /// A plan.
+    Found(Plan, bool),
+    /// A dead end.
+    Fail,
+}
+
+/// One resolver of a choice point.
+enum Alt {
+    /// Place token `t` at position `k` of its timeline.
+    Place { t: u32, k: usize },
+    /// Apply synchronization rule `rule` to token `t`.
+    Rule { t: u32, rule: SyncRuleId },
+    /// The next target of a rule being applied: an existing token, or a new one (`None`).
+    Target {
+        trigger: u32,
+        rule: SyncRuleId,
+        assigned: Vec<u32>,
+        created: Vec<u32>,
+        with: Option<u32>,
+    },
+    /// Complete a gap with these filler values.
+    Fill {
+        tl: usize,
+        gap: Gap,
+        path: Vec<ValueId>,
+    },
+}
+
+/// A choice point on the search stack.
+struct Frame {
+    /// Its node's state, for the alternatives left (taken by the last one).
+    st: Option<State>,
+    /// The alternatives left, the next one last.
+    alts: Vec<Alt>,
+    /// The plan logs' lengths before the alternative being tried (its STN level is open).
+    trail: Option<(usize, usize, usize)>,
 }
 
 #[derive(Clone, Copy, Debug)]
