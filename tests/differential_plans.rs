@@ -642,7 +642,9 @@ fn judge_ddl(d: &str, p: &str, tally: &mut Tally, seed: u64) -> Result<(), Strin
 #[test]
 fn generated_plans_agree_on_every_route() {
     let tally = sweep("generated plans", cases(2000), judge_plan);
-    assert!(tally.plans * 2 >= tally.cases, "{tally:?}");
+    // Coverage, not correctness: most specs have a plan (47 % since the horizon bounds every
+    // committed token, 54bfc08; 60 % before), and most plans an uncertain duration.
+    assert!(tally.plans * 3 >= tally.cases, "{tally:?}");
     assert!(tally.with_contingent * 2 >= tally.plans, "{tally:?}");
 }
 
