@@ -126,6 +126,9 @@ pub struct Token {
     pub span: Span,
 }
 
+/// The no-break space, white space with a warning ([`codes::NO_BREAK_SPACE`]).
+const NBSP: char = '\u{00A0}';
+
 /// The UTF-8 byte-order mark, skipped at the start of a text like whitespace.
 pub const BOM: &str = "\u{FEFF}";
 
@@ -135,6 +138,8 @@ pub mod codes {
     pub const UNKNOWN_CHARACTER: &str = "E0001";
     /// `/*` without `*/`.
     pub const UNTERMINATED_COMMENT: &str = "E0002";
+    /// A no-break space (U+00A0) between tokens, read as white space as PLATINUm's lexer does.
+    pub const NO_BREAK_SPACE: &str = "W0001";
 }
 
 /// Byte classes of the lexer's dispatch table.
@@ -395,6 +400,29 @@ fn lex_into<const GRAMMAR: bool>(
             SINGLE => {
                 i += 1;
                 SINGLE_KIND[b as usize]
+            }
+            _ if text[i..].starts_with(NBSP) => {
+                // Editors slip these in (one authors' GOAC problem has one); PLATINUm's ANTLR
+                // lexer recovers by skipping them. One warning per run of blanks holding one.
+                i += NBSP.len_utf8();
+                while i < n {
+                    if CLASS[bytes[i] as usize] == SPACE {
+                        i += 1;
+                    } else if text[i..].starts_with(NBSP) {
+                        i += NBSP.len_utf8();
+                    } else {
+                        break;
+                    }
+                }
+                diagnostics.push(
+                    Diagnostic::warning(
+                        codes::NO_BREAK_SPACE,
+                        "no-break space (U+00A0) read as white space",
+                        Span::new(start as u32, i as u32),
+                    )
+                    .with_label("not an ordinary space"),
+                );
+                continue;
             }
             _ => {
                 i = unknown_end(text, bytes, i);

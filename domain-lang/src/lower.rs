@@ -64,6 +64,7 @@
 //! | W0203 | value declared without a `VALUE` block |
 //! | W0204 | constraint without variables that always holds |
 //! | W0205 | a second `PROBLEM` / a `DOMAIN` block in the problem input, ignored |
+//! | W0206 | a parameter variable repeated in a `VALUE` head, ignored (PLATINUm does): the name stays the first parameter's |
 
 // A `Diagnostic` is large, but errors are the cold path and are pushed as they are.
 #![allow(clippy::result_large_err)]
@@ -1436,13 +1437,17 @@ impl DomainLowerer {
             }
             let slot = Slot::new(&a.var, i);
             if let Some(first) = find_slot(&head_vars, slot.name) {
+                // PLATINUm's compiler ignores the repetition (the authors' `sir` domain has
+                // `_DoStimulationAction(?s, ?e, ?s, ?r, ?t)`): the name stays the first
+                // parameter's, this one is left unnamed.
                 self.cx.push(
-                    Diagnostic::error(
-                        "E0206",
-                        format!("duplicate parameter variable `{}`", a.var.text),
+                    Diagnostic::warning(
+                        "W0206",
+                        format!("repeated parameter variable `{}`, ignored", a.var.text),
                         a.var.span,
                     )
-                    .with_secondary(first.var.span, "first used here"),
+                    .with_secondary(first.var.span, "the name stays this parameter's")
+                    .with_help("this parameter is unnamed: rename it to constrain it"),
                 );
                 continue;
             }
