@@ -83,8 +83,26 @@ fn corpus_files_are_accepted() {
         "expected the corpus's 8 problems, found {ps:?}"
     );
     for (d, p) in &ps {
+        if let Some(code) = rejected(p) {
+            let o = keen(&[
+                "check",
+                "--domain",
+                d.to_str().unwrap(),
+                "--problem",
+                p.to_str().unwrap(),
+            ]);
+            assert_ne!(o.status.code(), Some(0), "{}", p.display());
+            assert!(stdout(&o).contains(code), "{}", stdout(&o));
+            continue;
+        }
         assert_valid(d, p);
     }
+}
+
+/// The corpus problems PLATINUm rejects too, with the error that says why: gecko_2g's facts
+/// end at 500 with the horizon at 100 (issue 14).
+fn rejected(pdl: &Path) -> Option<&'static str> {
+    (pdl.file_name()? == "gecko__gecko_2g.pdl").then_some("E0412")
 }
 
 #[test]
@@ -270,6 +288,9 @@ fn rover_values_are_reachable() {
 fn corpus_reachability_decides_every_value() {
     let Some(dir) = corpus("ddl3") else { return };
     for (d, p) in pairs(&dir) {
+        if rejected(&p).is_some() {
+            continue;
+        }
         let o = keen(&[
             "check",
             "--reachability",
