@@ -20,15 +20,12 @@ fn opts() -> SolveOptions {
     }
 }
 
-/// Lowers `ddl` / `pdl` and plans (non-DC candidates allowed); `None` when there is no plan.
+/// Lowers `ddl` / `pdl` and plans (a DC plan); `None` when there is no plan.
 fn planned(ddl: &str, pdl: &str) -> Option<(Domain, Problem, Plan)> {
     let (domain, problem) = domain_lang::lower::load(ddl, Some(pdl)).expect("the text lowers");
     let problem = problem.expect("a problem");
-    let o = Options {
-        allow_non_dc: true,
-        ..Options::default()
-    };
-    match plan(&domain, &problem, &o).expect("planning runs") {
+    // Only dynamically controllable plans: the tests mutate a plan the game must win.
+    match plan(&domain, &problem, &Options::default()).expect("planning runs") {
         Outcome::Found { plan, .. } => Some((domain, problem, *plan)),
         _ => None,
     }
@@ -100,7 +97,9 @@ fn a_broken_contingent_duration_on_the_final_move_loses() {
     let (ddl, pdl) = one_timeline(
         values,
         "A(), B()",
-        10,
+        // Room after the goal: nothing committed may end after the horizon, and an
+        // uncontrollable goal cannot be made to end exactly at it; a planned `B` covers it.
+        20,
         "f0 <fact> C.c.A() AT [0, 0] [1, +INF] [1, +INF];\n g0 <goal> C.c.B() AT [0, +INF] [10, +INF] [1, +INF];",
     );
     let (domain, problem, mut p) = planned(&ddl, &pdl).expect("a plan");
