@@ -422,7 +422,7 @@ enum Command {
         #[arg(long, default_value_t = 100_000)]
         max_nodes: u64,
         /// Symbolic-state limit of one game solve (deterministic).
-        #[arg(long, default_value_t = 5_000)]
+        #[arg(long, default_value_t = keen::pipeline::PipelineOptions::default().max_states)]
         max_states: usize,
         /// Wall-time limit of one game solve, seconds (a safety net behind --max-states).
         #[arg(long, default_value_t = 10.0)]

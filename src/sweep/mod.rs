@@ -106,7 +106,8 @@ impl Default for SweepOptions {
             jobs: std::thread::available_parallelism().map_or(1, |n| n.get()),
             timeout: Duration::from_secs(60),
             max_nodes: 100_000,
-            max_states: 5_000,
+            // The pipeline's budget, so a sweep row and `keen plan` decide alike.
+            max_states: crate::pipeline::PipelineOptions::default().max_states,
             game_timeout: Duration::from_secs(10),
             progress: false,
         }
