@@ -126,8 +126,10 @@ fn read(path: &Path) -> Result<SourceFile, CheckError> {
             size: bytes.len() as u64,
         });
     }
-    // Invalid UTF-8 becomes U+FFFD, which the lexer reports with a position.
-    let text = String::from_utf8_lossy(&bytes).into_owned();
+    // Not UTF-8: read as Mac OS Roman, as PLATINUm's files from classic Mac OS are (its 0xCA,
+    // a no-break space, is then white space with a warning); any other stray byte becomes a
+    // character the lexer reports with its position.
+    let text = domain_lang::source::decode(&bytes).0;
     Ok(SourceFile::new(path.display().to_string(), text))
 }
 

@@ -116,7 +116,8 @@ fn read(path: &Path) -> Result<SourceFile, String> {
         .map(|b| {
             SourceFile::new(
                 path.display().to_string(),
-                String::from_utf8_lossy(&b).into_owned(),
+                // As `keen check` reads it (crate::check): UTF-8, else Mac OS Roman.
+                domain_lang::source::decode(&b).0,
             )
         })
         .map_err(|e| format!("error: cannot read {}: {e}\n", path.display()))

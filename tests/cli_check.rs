@@ -314,3 +314,35 @@ fn corpus_reachability_decides_every_value() {
         assert_eq!(r["unreachable"].as_array().unwrap().len(), unreachable);
     }
 }
+
+/// A file from classic Mac OS (not UTF-8) whose tokens are separated by 0xCA, Mac OS Roman's
+/// no-break space, as in one of the paper authors' GOAC problems: read as Mac OS Roman, the
+/// byte is white space with warning W0001, by `keen check` and by `keen plan` alike.
+#[test]
+fn a_mac_roman_no_break_space_is_white_space_with_a_warning() {
+    let tmp = std::env::temp_dir().join(format!("keen-cli-macroman-{}", std::process::id()));
+    std::fs::create_dir_all(&tmp).unwrap();
+    let ddl = tmp.join("d.ddl");
+    let pdl = tmp.join("p.pdl");
+    let mut domain = b"DOMAIN D { TEMPORAL_MODULE t = [0, 100], 100;\n\
+        COMP_TYPE SingletonStateVariable T (A(), B()) {\n\
+        VALUE A() [1, +INF] MEETS {\xCAB(); }\n\
+        VALUE B() [1, +INF] MEETS { A(); } }\n"
+        .to_vec();
+    domain.extend_from_slice(b"COMPONENT C {FLEXIBLE c(primitive)} : T; }\n");
+    assert!(std::str::from_utf8(&domain).is_err(), "the fixture is not UTF-8");
+    std::fs::write(&ddl, &domain).unwrap();
+    std::fs::write(
+        &pdl,
+        "PROBLEM P (DOMAIN D) { f <fact> C.c.A() AT [0, 0] [1, +INF] [1, +INF];\n\
+         g <goal> C.c.B() AT [0, 100] [1, 100] [1, +INF]; }\n",
+    )
+    .unwrap();
+    let (d, p) = (ddl.to_str().unwrap(), pdl.to_str().unwrap());
+    let o = keen(&["check", "--domain", d, "--problem", p]);
+    assert_eq!(o.status.code(), Some(0), "{}", stdout(&o));
+    assert!(stdout(&o).contains("W0001"), "{}", stdout(&o));
+    let o = keen(&["plan", "--domain", d, "--problem", p, "--only", "verify"]);
+    assert_eq!(o.status.code(), Some(0), "{}", stdout(&o));
+    std::fs::remove_dir_all(&tmp).ok();
+}

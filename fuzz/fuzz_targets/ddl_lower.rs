@@ -12,8 +12,9 @@ fuzz_target!(|data: &[u8]| {
         Some(i) => (&data[..i], Some(&data[i + 1..])),
         None => (data, None),
     };
-    let dtext = String::from_utf8_lossy(d);
-    let ptext = p.map(String::from_utf8_lossy);
+    // Read as the command line reads files: UTF-8, else Mac OS Roman.
+    let dtext = domain_lang::source::decode(d).0;
+    let ptext = p.map(|p| domain_lang::source::decode(p).0);
     let a = analyze(&dtext, ptext.as_deref());
     let b = analyze(&dtext, ptext.as_deref());
     assert_eq!(a.diagnostics, b.diagnostics, "lowering is deterministic");
@@ -29,7 +30,7 @@ fuzz_target!(|data: &[u8]| {
     }
     let _ = render_text(
         &a.diagnostics.domain,
-        &SourceFile::new("d.ddl", dtext.as_ref()),
+        &SourceFile::new("d.ddl", dtext.as_str()),
     );
     if let Some(dom) = &a.domain {
         assert_eq!(dom.invariant_violations(), Vec::<String>::new());

@@ -6,14 +6,14 @@ use domain_lang::diagnostic::{render_json, render_text, SourceFile};
 use libfuzzer_sys::fuzz_target;
 
 fuzz_target!(|data: &[u8]| {
-    // The command line reads files the same way: invalid UTF-8 is replaced, not rejected.
-    let text = String::from_utf8_lossy(data);
+    // The command line reads files the same way: UTF-8, else Mac OS Roman.
+    let (text, _) = domain_lang::source::decode(data);
     let parse = domain_lang::parser::parse(&text);
     let len = text.len() as u32;
     for d in &parse.diagnostics {
         assert!(d.primary.span.start <= d.primary.span.end && d.primary.span.end <= len);
     }
-    let file = SourceFile::new("fuzz.ddl", text.as_ref());
+    let file = SourceFile::new("fuzz.ddl", text.as_str());
     let _ = render_text(&parse.diagnostics, &file);
     let _ = render_json(&parse.diagnostics, &file);
     if !parse.has_errors() {

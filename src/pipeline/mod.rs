@@ -627,7 +627,8 @@ fn read(path: &Path) -> Result<SourceFile, PipelineError> {
     }
     Ok(SourceFile::new(
         path.display().to_string(),
-        String::from_utf8_lossy(&bytes).into_owned(),
+        // As `keen check` reads it (crate::check): UTF-8, else Mac OS Roman.
+        domain_lang::source::decode(&bytes).0,
     ))
 }
 
