@@ -330,7 +330,10 @@ fn a_mac_roman_no_break_space_is_white_space_with_a_warning() {
         VALUE B() [1, +INF] MEETS { A(); } }\n"
         .to_vec();
     domain.extend_from_slice(b"COMPONENT C {FLEXIBLE c(primitive)} : T; }\n");
-    assert!(std::str::from_utf8(&domain).is_err(), "the fixture is not UTF-8");
+    assert!(
+        std::str::from_utf8(&domain).is_err(),
+        "the fixture is not UTF-8"
+    );
     std::fs::write(&ddl, &domain).unwrap();
     std::fs::write(
         &pdl,
