@@ -6,9 +6,7 @@ mod support;
 use support::rover_files;
 
 fn tmp(name: &str) -> std::path::PathBuf {
-    let dir = std::path::PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("cli_export");
-    std::fs::create_dir_all(&dir).unwrap();
-    dir.join(name)
+    support::scratch("cli_export", name)
 }
 
 #[test]
@@ -17,18 +15,7 @@ fn export_refuses_a_plan_the_validator_rejects() {
     let (d, p) = (d.display().to_string(), p.display().to_string());
     let plan = tmp("p1.json");
     let plan = plan.to_str().unwrap();
-    let made = support::keen(&[
-        "plan",
-        "--domain",
-        &d,
-        "--problem",
-        &p,
-        "--out",
-        plan,
-        "--only",
-        "plan",
-    ]);
-    assert!(made.status.success(), "{made:?}");
+    support::plan_file(&d, &p, std::path::Path::new(plan));
 
     let good = tmp("good");
     let out = support::keen(&[

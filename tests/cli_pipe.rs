@@ -31,9 +31,7 @@ fn keen_closed_stdout(args: &[&str], stdin: &[u8]) -> (Option<i32>, String) {
 }
 
 fn tmp(name: &str) -> std::path::PathBuf {
-    let dir = std::path::PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("cli_pipe");
-    std::fs::create_dir_all(&dir).unwrap();
-    dir.join(name)
+    support::scratch("cli_pipe", name)
 }
 
 #[test]
@@ -43,18 +41,7 @@ fn every_subcommand_exits_quietly_when_stdout_is_closed() {
     let plan = tmp("p1.json");
     let controller = tmp("c1.json");
     // The files the other commands read, written with a normal stdout.
-    let made = support::keen(&[
-        "plan",
-        "--domain",
-        &d,
-        "--problem",
-        &p,
-        "--out",
-        plan.to_str().unwrap(),
-        "--only",
-        "plan",
-    ]);
-    assert!(made.status.success(), "{made:?}");
+    support::plan_file(&d, &p, &plan);
     let made = support::keen(&[
         "synthesize",
         "--domain",

@@ -533,24 +533,14 @@ fn spec_parts(spec: &planner::temporal::Rewritten) -> Parts {
 /// against the same function in `planner::temporal::check`'s tests.
 #[test]
 fn the_game_network_is_the_specified_rewriting() {
-    use planner::temporal::random::{plan_stnu, random_stnu};
+    use planner::temporal::random::small_stnu;
     use planner::temporal::rewrite;
-    use rand::{Rng, SeedableRng};
+    use rand::SeedableRng;
     let id = |p: usize| p;
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(5);
     let mut compared = 0;
     for i in 0..1000 {
-        let net = if i % 2 == 0 {
-            let (n, k, m) = (
-                rng.gen_range(2..=6),
-                rng.gen_range(0..=3),
-                rng.gen_range(1..=6),
-            );
-            random_stnu(&mut rng, n, k, m, 6)
-        } else {
-            let n = rng.gen_range(4..=7);
-            plan_stnu(&mut rng, n, 1)
-        };
+        let net = small_stnu(&mut rng, i);
         for sem in [Semantics::Standard, Semantics::InstantaneousReaction] {
             let spec = rewrite(&net, sem).unwrap();
             let g = GameNet::from_stnu(&net, sem).unwrap();

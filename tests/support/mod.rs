@@ -63,6 +63,31 @@ pub fn rover_files(name: &str) -> (PathBuf, PathBuf) {
     (dir.join("rover.ddl"), dir.join("rover.pdl"))
 }
 
+/// A scratch path `name` in the folder `test` under cargo's temporary directory for tests
+/// (created); each test binary names its own folder.
+pub fn scratch(test: &str, name: &str) -> PathBuf {
+    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join(test);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir.join(name)
+}
+
+/// Plans `domain` / `problem` with `keen plan --only plan` into `out` (a plan that does not
+/// come out is a failure).
+pub fn plan_file(domain: &str, problem: &str, out: &std::path::Path) {
+    let made = keen(&[
+        "plan",
+        "--domain",
+        domain,
+        "--problem",
+        problem,
+        "--out",
+        out.to_str().unwrap(),
+        "--only",
+        "plan",
+    ]);
+    assert!(made.status.success(), "{made:?}");
+}
+
 /// The bundled rover instance `name`, read and lowered (a bundled file that does not load is a
 /// failure).
 pub fn rover_model(name: &str) -> (Domain, Problem) {

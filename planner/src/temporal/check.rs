@@ -331,8 +331,8 @@ mod tests {
     use std::collections::BTreeMap;
 
     use super::*;
-    use crate::temporal::random::{plan_stnu, random_stnu};
-    use rand::{Rng, SeedableRng};
+    use crate::temporal::random::small_stnu;
+    use rand::SeedableRng;
 
     /// Tightest bound per ordered pair (parallel bounds say what the tightest says).
     fn tightest(
@@ -357,17 +357,7 @@ mod tests {
         let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(19);
         let mut rigid = 0;
         for i in 0..2000 {
-            let net = if i % 2 == 0 {
-                let (n, k, m) = (
-                    rng.gen_range(2..=6),
-                    rng.gen_range(0..=3),
-                    rng.gen_range(1..=6),
-                );
-                random_stnu(&mut rng, n, k, m, 6)
-            } else {
-                let n = rng.gen_range(4..=7);
-                plan_stnu(&mut rng, n, 1)
-            };
+            let net = small_stnu(&mut rng, i);
             rigid += net
                 .contingents()
                 .iter()

@@ -37,6 +37,24 @@ pub fn random_stnu(rng: &mut impl Rng, n: usize, k: usize, m: usize, w: i64) -> 
     net
 }
 
+/// A small STNU of either kind, alternating with `i`: [`random_stnu`] (2–6 points, up to 3
+/// contingent links, 1–6 requirements with bounds in `[-6, 6]`) for even `i`, a one-lane
+/// [`plan_stnu`] of 4–7 points for odd `i`. The specification tests of the ε-reaction
+/// reduction draw from it on both routes.
+pub fn small_stnu(rng: &mut impl Rng, i: usize) -> Stnu {
+    if i.is_multiple_of(2) {
+        let (n, k, m) = (
+            rng.gen_range(2..=6),
+            rng.gen_range(0..=3),
+            rng.gen_range(1..=6),
+        );
+        random_stnu(rng, n, k, m, 6)
+    } else {
+        let n = rng.gen_range(4..=7);
+        plan_stnu(rng, n, 1)
+    }
+}
+
 /// A plan-shaped STNU with about `n` points: an origin `Z`, `lanes` timelines of activities
 /// (start and end points), one activity in five with an uncontrollable duration (so about
 /// `n / 10` contingent links), activities in a lane in sequence with flexible gaps, some
