@@ -322,27 +322,6 @@ fn random_problem(rng: &mut impl rand::Rng) -> (String, String) {
     (ddl, pdl)
 }
 
-/// The reduction variants every plan is encoded with: plain, each reduction alone, all.
-fn variants() -> [EncodeOptions; 5] {
-    let plain = EncodeOptions::plain();
-    [
-        plain,
-        EncodeOptions {
-            implied_guards: true,
-            ..plain
-        },
-        EncodeOptions {
-            drop_redundant: true,
-            ..plain
-        },
-        EncodeOptions {
-            clock_reduction: true,
-            ..plain
-        },
-        EncodeOptions::default(),
-    ]
-}
-
 /// A generated case: its DDL and PDL text, the domain, the planner's plan and its STNU.
 type Case = (String, String, Domain, Plan, planner::temporal::Stnu);
 
@@ -403,7 +382,7 @@ fn generated_plans_agree_in_every_encoding() {
             if g.lanes.len() > p.timelines.len() {
                 split += 1;
             }
-            for v in variants() {
+            for v in EncodeOptions::variants() {
                 let model = g.to_model_with(&v).unwrap();
                 let verdict = keen::vv::solve_model(&model, &opts()).unwrap();
                 games += 1;

@@ -129,23 +129,7 @@ fn semantics_differ_on_reaction_at_the_same_instant() {
 #[test]
 fn every_reduction_keeps_the_verdict() {
     use keen::encode::{EncodeOptions, GameNet};
-    let plain = EncodeOptions::plain();
-    let variants = [
-        plain,
-        EncodeOptions {
-            implied_guards: true,
-            ..plain
-        },
-        EncodeOptions {
-            drop_redundant: true,
-            ..plain
-        },
-        EncodeOptions {
-            clock_reduction: true,
-            ..plain
-        },
-        EncodeOptions::default(),
-    ];
+    let variants = EncodeOptions::variants();
     let mut rng = ChaCha8Rng::seed_from_u64(23);
     let mut games = 0;
     for i in 0..400 {

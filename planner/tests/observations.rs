@@ -116,22 +116,20 @@ fn overlapping_observation_windows_are_refused_with_the_reason() {
 fn observation_links_follow_the_rule() {
     // v1 ends in [8, 12] after n1's end at 5; Visible() [1, +INF]: the window binds, the
     // duration is implied (every end is at least 3 after the start): from the origin.
-    let (d, p) = observation_model("free.ddl", "narrow-duration.pdl");
-    let plan = found(&d, &p);
-    assert!(validate(&d, &p, &plan).is_valid());
-    let v1 = plan.tokens().find(|t| t.value == "Visible").unwrap();
-    let link = plan
-        .network
-        .contingents
-        .iter()
-        .find(|l| l.contingent == v1.end)
-        .unwrap();
+    let (activation, bounds, _) = visible_link("free.ddl", "narrow-duration.pdl");
     assert_eq!(
-        (link.activation, link.bounds),
+        (activation, bounds),
         (TimePointId::ORIGIN, Interval::finite(8, 12))
     );
     // Visible() [5, 5] in [0, 100]: the duration binds: from the token's start.
-    let (d, p) = observation_model("fixed.ddl", "wide-window.pdl");
+    let (activation, bounds, start) = visible_link("fixed.ddl", "wide-window.pdl");
+    assert_eq!((activation, bounds), (start, Interval::finite(5, 5)));
+}
+
+/// The plan of the fixture pair, validated, and the contingent link that ends its `Visible`
+/// observation: (activation, bounds, the observation's start).
+fn visible_link(ddl: &str, pdl: &str) -> (TimePointId, Interval, TimePointId) {
+    let (d, p) = observation_model(ddl, pdl);
     let plan = found(&d, &p);
     assert!(validate(&d, &p, &plan).is_valid());
     let v1 = plan.tokens().find(|t| t.value == "Visible").unwrap();
@@ -141,10 +139,7 @@ fn observation_links_follow_the_rule() {
         .iter()
         .find(|l| l.contingent == v1.end)
         .unwrap();
-    assert_eq!(
-        (link.activation, link.bounds),
-        (v1.start, Interval::finite(5, 5))
-    );
+    (link.activation, link.bounds, v1.start)
 }
 
 /// The plan of the first fixture with the link it had before the fix (from the origin over

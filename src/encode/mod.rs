@@ -200,6 +200,28 @@ impl EncodeOptions {
             clock_reduction: false,
         }
     }
+
+    /// The plain encoding, each reduction alone, and all of them: the variants whose verdicts
+    /// must agree (the tests compare them; a measurement can compare their sizes).
+    pub fn variants() -> [EncodeOptions; 5] {
+        let plain = EncodeOptions::plain();
+        [
+            plain,
+            EncodeOptions {
+                implied_guards: true,
+                ..plain
+            },
+            EncodeOptions {
+                drop_redundant: true,
+                ..plain
+            },
+            EncodeOptions {
+                clock_reduction: true,
+                ..plain
+            },
+            EncodeOptions::default(),
+        ]
+    }
 }
 
 /// Why a model could not be built.

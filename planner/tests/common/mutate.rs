@@ -186,11 +186,7 @@ impl Mutation {
                 let n = plan.network.requirements.len();
                 let r = plan.network.requirements.get_mut(link % n.max(1))?;
                 let old = r.bounds;
-                let mv = |b: Bound, d: i64| match b {
-                    Bound::Finite(v) => Bound::Finite(v + d),
-                    other => other,
-                };
-                r.bounds = Interval::new(mv(old.lb, lb), mv(old.ub, ub));
+                r.bounds = shifted(old, lb, ub, i64::MIN);
                 if r.bounds == old || r.bounds.is_empty() {
                     return None;
                 }
@@ -211,11 +207,8 @@ impl Mutation {
                 let n = plan.network.contingents.len();
                 let c = plan.network.contingents.get_mut(link % n.max(1))?;
                 let old = c.bounds;
-                let mv = |b: Bound, d: i64| match b {
-                    Bound::Finite(v) => Bound::Finite((v + d).max(0)),
-                    other => other,
-                };
-                c.bounds = Interval::new(mv(old.lb, lb), mv(old.ub, ub));
+                // Nature's durations stay non-negative.
+                c.bounds = shifted(old, lb, ub, 0);
                 if c.bounds == old || c.bounds.is_empty() {
                     return None;
                 }
@@ -314,4 +307,13 @@ pub fn value_of(domain: &Domain, plan: &Plan, ti: usize, name: &str) -> Option<V
     let c = domain.component_by_name(&plan.timelines[ti].component)?;
     let ty: ComponentTypeId = domain.components[c].ty;
     domain.value_by_name(ty, name)
+}
+
+/// `iv` with its finite bounds moved by `lb` and `ub`, none below `floor`.
+fn shifted(iv: Interval, lb: i64, ub: i64, floor: i64) -> Interval {
+    let mv = |b: Bound, d: i64| match b {
+        Bound::Finite(v) => Bound::Finite((v + d).max(floor)),
+        other => other,
+    };
+    Interval::new(mv(iv.lb, lb), mv(iv.ub, ub))
 }
