@@ -118,6 +118,11 @@ pub struct Options {
     pub allow_non_dc: bool,
     /// Most filler tokens in one gap.
     pub max_gap_path: usize,
+    /// The DC semantics of the candidate check at the leaves: a plan that is DC only when the
+    /// controller may react at the instant of an observation is a plan under
+    /// [`temporal::Semantics::InstantaneousReaction`] (UPPAAL-TIGA's reading), not under the
+    /// default [`temporal::Semantics::Standard`].
+    pub semantics: temporal::Semantics,
 }
 
 impl Default for Options {
@@ -128,6 +133,7 @@ impl Default for Options {
             node_limit: None,
             allow_non_dc: false,
             max_gap_path: 4,
+            semantics: temporal::Semantics::Standard,
         }
     }
 }
@@ -1657,9 +1663,9 @@ impl Search<'_> {
             .to_stnu()
             .map_err(|e| Stop::Error(PlanningError::Temporal(e)))?;
         let dc = match stnu {
-            Some(net) => temporal::check(&net, temporal::Algorithm::Rul)
-                .map_err(|e| Stop::Error(PlanningError::Temporal(e.to_string())))?
-                .is_dc(),
+            // The verdict alone: the conflict (Morris's bookkeeping) would be thrown away.
+            Some(net) => temporal::is_dc(&net, temporal::Algorithm::Rul, self.opts.semantics)
+                .map_err(|e| Stop::Error(PlanningError::Temporal(e.to_string())))?,
             None => false,
         };
         if dc || self.opts.allow_non_dc {
