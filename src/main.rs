@@ -223,8 +223,8 @@ enum Command {
         /// A .q file of queries (one per line).
         #[arg(long = "query")]
         query_file: Option<std::path::PathBuf>,
-        /// One query, e.g. "E<> P(1).cs".
-        #[arg(short = 'q')]
+        /// One query, e.g. "E<> P(1).cs" (also --query-text).
+        #[arg(short = 'q', long = "query-text")]
         query: Option<String>,
         /// Print the symbolic and concrete traces.
         #[arg(long)]
