@@ -3,7 +3,7 @@
 //! The standard semantics is decided by the ε-reaction reduction documented on
 //! [`Semantics`].
 
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 use super::dispatch::Dispatchable;
 use super::graph::{EdgeId, Kind, Net, Why};
@@ -62,15 +62,35 @@ use super::{add, morris, rul, LinkRef, Stnu, TemporalError, TimePointId};
 /// lane order is the link's own; a contingent point activated elsewhere (an observation's
 /// end, from the origin) that the rewritten network lets run before its lane predecessor is
 /// split off the same way, in both semantics.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize)]
-#[serde(rename_all = "snake_case")]
+///
+/// *Spelling.* Reports, files and the command line name a semantics by [`Semantics::name`]
+/// (`standard`, `instantaneous`), which is also its serde form.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
 pub enum Semantics {
     /// Only strictly after it (Morris, Muscettola, Vidal; Hunsberger 2009): the default.
     #[default]
+    #[serde(rename = "standard")]
     Standard,
     /// At the same instant (the rules of the published algorithms read literally; the
-    /// CSTNU Tool's verdicts).
+    /// CSTNU Tool's verdicts; UPPAAL-TIGA's games, the setting of the plan2tiga paper).
+    #[serde(rename = "instantaneous")]
     InstantaneousReaction,
+}
+
+impl Semantics {
+    /// The one spelling of the semantics (its serde form).
+    pub fn name(self) -> &'static str {
+        match self {
+            Semantics::Standard => "standard",
+            Semantics::InstantaneousReaction => "instantaneous",
+        }
+    }
+}
+
+impl std::fmt::Display for Semantics {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
 }
 
 /// The network of rule 3 of the [`Semantics`] specification: bounds in ticks.
@@ -296,7 +316,7 @@ pub fn dispatchable_with(
         return Ok(Err(expand(&net, &cycle)));
     }
     morris::materialize(&mut net)?;
-    Ok(Ok(Dispatchable::from_net(stnu, &net)?))
+    Ok(Ok(Dispatchable::from_net(stnu, &net, semantics)?))
 }
 
 /// Expands derived edges down to original ones.

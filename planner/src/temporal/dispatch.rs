@@ -4,8 +4,12 @@
 //! Times are integer *ticks* ([`Dispatchable::ticks_per_unit`] per unit of the input), the
 //! grid on which the ε-reaction reduction is exact (see [`super::Semantics`]). A contingent
 //! point is *observed* [`Dispatchable::observation_delay`] ticks after it occurs; the
-//! dispatcher reacts to an observation at the tick it arrives, hence strictly after the
-//! event itself.
+//! dispatcher reacts to an observation at the tick it arrives. In the standard semantics the
+//! delay is at least one tick, hence the reaction strictly after the event itself; with
+//! instantaneous reaction the delay is 0 and one tick is one unit, so the dispatcher acts at
+//! the very instant of the observation (after it: [`super::play::play`] delivers a tick's
+//! observations before asking for its decisions). The form records its semantics
+//! ([`Dispatchable::semantics`]), so that an executive never runs it under the other one.
 //!
 //! At each tick the dispatcher executes, as early as possible, every controllable point that
 //! is *enabled* (every point it must follow has been executed or observed), inside its
@@ -49,6 +53,7 @@ struct NodeInfo {
 /// activation points, rigidly tied to their original.
 #[derive(Clone, Debug, Serialize)]
 pub struct Dispatchable {
+    semantics: Semantics,
     ticks_per_unit: i64,
     nodes: Vec<NodeInfo>,
     /// Ordinary constraints `to − from ≤ w`, ticks.
@@ -63,7 +68,12 @@ pub struct Dispatchable {
 }
 
 impl Dispatchable {
-    pub(crate) fn from_net(stnu: &Stnu, net: &Net) -> Result<Self, TemporalError> {
+    /// The form of `net`, which is `stnu`'s graph built in `semantics`.
+    pub(crate) fn from_net(
+        stnu: &Stnu,
+        net: &Net,
+        semantics: Semantics,
+    ) -> Result<Self, TemporalError> {
         let nodes = (0..net.len())
             .map(|v| {
                 let original = net.origin_of[v];
@@ -107,6 +117,7 @@ impl Dispatchable {
             })
             .collect();
         let mut form = Dispatchable {
+            semantics,
             ticks_per_unit: net.ticks_per_unit,
             nodes,
             edges,
@@ -122,7 +133,7 @@ impl Dispatchable {
     /// The original constraints only, without any DC reasoning: what a naive executive
     /// would dispatch. Useful to show how a network that is not DC fails.
     pub fn without_check(stnu: &Stnu, semantics: Semantics) -> Result<Self, TemporalError> {
-        Self::from_net(stnu, &Net::build(stnu, semantics)?)
+        Self::from_net(stnu, &Net::build(stnu, semantics)?, semantics)
     }
 
     /// All-pairs distances (Floyd–Warshall), enablement and wait indexes.
@@ -176,6 +187,11 @@ impl Dispatchable {
         }
         self.dist = d;
         Ok(())
+    }
+
+    /// The semantics it was built in: when the dispatcher may react to an observation.
+    pub fn semantics(&self) -> Semantics {
+        self.semantics
     }
 
     /// Ticks per unit of the input.
@@ -511,4 +527,128 @@ pub(crate) fn violated(stnu: &Stnu, k: i64, schedule: &[Option<i64>]) -> Vec<Str
         );
     }
     out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::temporal::random::{plan_stnu, random_stnu};
+    use crate::temporal::{dispatchable_with, is_dc, read_text, Algorithm};
+    use rand::SeedableRng;
+    use rand_chacha::ChaCha8Rng;
+
+    const NATURES: [NatureStrategy; 5] = [
+        NatureStrategy::Uniform,
+        NatureStrategy::Extremes,
+        NatureStrategy::Earliest,
+        NatureStrategy::Latest,
+        NatureStrategy::Reactive,
+    ];
+
+    /// The instantaneous checker refuses a contingent lower bound 0 (nature could end the
+    /// link at its activation, before any reaction is possible).
+    fn instantaneous_ok(net: &Stnu) -> bool {
+        net.contingents()
+            .iter()
+            .all(|c| c.lower > 0 || c.lower == c.upper)
+    }
+
+    /// Every run of the form's dispatcher against every nature keeps every constraint of
+    /// `net` (the simulator's own check, [`violated`]); the number of runs.
+    fn never_fails(net: &Stnu, form: &Dispatchable, runs: usize, seed: u64) -> usize {
+        let mut rng = ChaCha8Rng::seed_from_u64(seed);
+        for nature in NATURES {
+            for _ in 0..runs {
+                let sim = simulate(net, form, nature, &mut rng);
+                assert!(
+                    sim.violations.is_empty(),
+                    "{:?}, {nature:?}: {:?}\n{}",
+                    form.semantics(),
+                    sim.violations,
+                    crate::temporal::write_text(net)
+                );
+            }
+        }
+        runs * NATURES.len()
+    }
+
+    #[test]
+    fn the_instantaneous_dispatcher_acts_at_the_instant_of_the_observation() {
+        // X exactly at C: DC only when the controller may react at the same instant.
+        let net = read_text("at C", "ctg A C [1, 10]\nreq C X [0, 0]\n").unwrap();
+        assert!(dispatchable_with(&net, Semantics::Standard)
+            .unwrap()
+            .is_err());
+        let form = dispatchable_with(&net, Semantics::InstantaneousReaction)
+            .unwrap()
+            .unwrap();
+        assert_eq!(form.semantics(), Semantics::InstantaneousReaction);
+        assert_eq!(
+            (
+                form.ticks_per_unit(),
+                form.observation_delay(TimePointId(1))
+            ),
+            (1, 0)
+        );
+        let (a, c, x) = (TimePointId(0), TimePointId(1), TimePointId(2));
+        let mut d = Dispatcher::new(&form);
+        assert_eq!(d.decide(0), Ok(Decision::Execute(vec![a])));
+        // Nothing to do before C is seen: X must not guess.
+        assert!(matches!(d.decide(4), Ok(Decision::WaitUntil(_))));
+        d.observe(c, 7).unwrap();
+        assert_eq!(d.decide(7), Ok(Decision::Execute(vec![x])));
+        assert_eq!(d.schedule()[x.index()], Some(7));
+        never_fails(&net, &form, 50, 1);
+    }
+
+    #[test]
+    fn random_instantaneous_dc_networks_never_fail() {
+        let mut rng = ChaCha8Rng::seed_from_u64(14);
+        let (mut nets, mut only_instantaneous, mut runs) = (0, 0, 0);
+        for i in 0..800u64 {
+            let n = 3 + (i % 5) as usize;
+            let net = if i % 8 == 7 {
+                plan_stnu(&mut rng, 9 + (i % 12) as usize, 2)
+            } else {
+                random_stnu(
+                    &mut rng,
+                    n,
+                    1 + (i % 3) as usize,
+                    n / 2 + (i % 3) as usize,
+                    6,
+                )
+            };
+            let mut net = net;
+            if !instantaneous_ok(&net) {
+                continue;
+            }
+            // Half of them gain a point exactly at a contingent end: a reaction at the very
+            // instant of the observation, which only the instantaneous semantics allows.
+            if let Some(c) = net
+                .contingents()
+                .iter()
+                .find(|c| c.lower < c.upper)
+                .copied()
+            {
+                if i % 2 == 0 {
+                    let x = net.add_time_point("at_c").unwrap();
+                    net.add_requirement(c.contingent, x, Some(0), Some(0))
+                        .unwrap();
+                }
+            }
+            let Ok(form) = dispatchable_with(&net, Semantics::InstantaneousReaction).unwrap()
+            else {
+                continue;
+            };
+            nets += 1;
+            only_instantaneous +=
+                usize::from(!is_dc(&net, Algorithm::Rul, Semantics::Standard).unwrap());
+            runs += never_fails(&net, &form, 8, i);
+        }
+        eprintln!("{nets} DC networks ({only_instantaneous} only with instantaneous reaction), {runs} runs");
+        assert!(
+            nets >= 150 && only_instantaneous >= 20,
+            "{nets} {only_instantaneous}"
+        );
+    }
 }
