@@ -8,6 +8,9 @@
 //! in particular work in that scenario, and each refinement only adds constraints, so an
 //! inconsistency prunes every plan below the node (the network stays pseudo-controllable for
 //! that scenario). The plan's own network records the real links, with contingent links.
+//! With [`Options::allow_non_dc`] any consistent plan will do, and one may need nature to be
+//! quicker than its latest choice: the search STN then states nature's durations as their
+//! ranges `[l, u]` (consistency of the plan's network, contingent links read as requirements).
 //!
 //! **Observations** (the tokens of external timelines) are nature's, never the controller's
 //! obligations: the plan's network must let nature do exactly what the problem and the domain
@@ -348,7 +351,7 @@ pub fn plan(domain: &Domain, problem: &Problem, opts: &Options) -> Result<Outcom
         contingents: Vec::new(),
         rels: Vec::new(),
         forced_pairs: std::collections::HashMap::new(),
-        gapmin: gap_table(domain),
+        gapmin: gap_table(domain, opts.allow_non_dc),
         rule_reasons: domain
             .sync_rules
             .iter()
@@ -387,14 +390,14 @@ pub fn plan(domain: &Domain, problem: &Problem, opts: &Options) -> Result<Outcom
     }
 }
 
-/// Least time needed between the end of `a` and the start of `b` in the latest-duration
-/// scenario: shortest path over interior values weighted by their scenario minimum.
-fn gap_table(d: &Domain) -> Vec<Vec<Option<i64>>> {
+/// Least time needed between the end of `a` and the start of `b` in the pruning scenario
+/// ([`scenario`]): shortest path over interior values weighted by their scenario minimum.
+fn gap_table(d: &Domain, ranges: bool) -> Vec<Vec<Option<i64>>> {
     let n = d.values.len();
     let w: Vec<i64> = d
         .values
         .iter()
-        .map(|v| scenario(v).lb.as_finite().unwrap_or(0).max(0))
+        .map(|v| scenario(v, ranges).lb.as_finite().unwrap_or(0).max(0))
         .collect();
     let mut g = vec![vec![None; n]; n];
     for (a, va) in d.values.iter_enumerated() {
@@ -425,10 +428,11 @@ fn gap_table(d: &Domain) -> Vec<Vec<Option<i64>>> {
 }
 
 /// The duration a value takes in the pruning scenario: nature's latest choice for
-/// uncontrollable values, the declared bounds otherwise.
-fn scenario(v: &domain_lang::model::Value) -> Interval {
+/// uncontrollable values (unless `ranges`: [`Options::allow_non_dc`]), the declared bounds
+/// otherwise.
+fn scenario(v: &domain_lang::model::Value, ranges: bool) -> Interval {
     match v.controllability {
-        MCtl::Uncontrollable => latest(v.duration),
+        MCtl::Uncontrollable if !ranges => latest(v.duration),
         _ => v.duration,
     }
 }
@@ -564,6 +568,16 @@ impl Search<'_> {
         id
     }
 
+    /// Nature's duration `b` as the search STN states it: its latest choice (module docs), or
+    /// the range itself with [`Options::allow_non_dc`].
+    fn nature(&self, b: Interval) -> Interval {
+        if self.opts.allow_non_dc {
+            b
+        } else {
+            latest(b)
+        }
+    }
+
     /// `y − x ∈ stn_bounds` in the search STN; false on inconsistency.
     fn stn_post(&mut self, x: u32, y: u32, b: Interval) -> Result<bool, Stop> {
         let (tx, ty) = (temporal::TimePointId(x), temporal::TimePointId(y));
@@ -651,7 +665,7 @@ impl Search<'_> {
         }
         if v.controllability == MCtl::Uncontrollable || external {
             self.contingents.push((start, end, v.duration));
-            if !self.stn_post(start, end, scenario(v))? {
+            if !self.stn_post(start, end, scenario(v, self.opts.allow_non_dc))? {
                 return Ok(None);
             }
         } else if !self.require(start, end, v.duration)? {
@@ -849,7 +863,7 @@ impl Search<'_> {
                     ObservationLink::FromStart(b) => (s, b),
                 };
                 self.contingents[obs_link[i]] = (from, e, bounds);
-                if !self.stn_post(from, e, latest(bounds))? {
+                if !self.stn_post(from, e, self.nature(bounds))? {
                     return Ok(None);
                 }
                 range = match link {
