@@ -23,18 +23,28 @@
 //!   timelines: uncontrollable);
 //! - **durations**: controllable tokens: `end − start` entailed within the value's bounds;
 //!   uncontrollable tokens of planned timelines: a contingent link `start → end` whose bounds are
-//!   the value's duration bounds (for facts, intersected with the fact's duration window: the
-//!   problem states what nature does); the stored `start_window`, `end_window` and `duration`
+//!   the value's duration bounds (for facts, intersected with the fact's duration window `D`:
+//!   the problem states what nature does), or, for a fact, a link from the origin over exactly
+//!   its end window with `D` entailed from its start (nature's promise of a window narrower
+//!   than the duration); the stored `start_window`, `end_window` and `duration`
 //!   are exactly the ones `N` implies;
+//! - **external timelines** (nature's): the first token starts at the origin, every token ends
+//!   at a contingent point; a *filler* (an observation without a label: nature's behaviour in a
+//!   gap, which the problem does not declare) is linked from its start over exactly its value's
+//!   bounded duration, except the one right before a declared observation, linked from the
+//!   origin over exactly that observation's declared start window with every point of the
+//!   window within the filler value's duration of every start nature may give the filler;
 //! - **successions**: each next value is an allowed successor (`MEETS`) and the transition's
 //!   parameter constraints hold;
 //! - **synchronizations**: for each token of a planned timeline whose value triggers a
-//!   synchronization, *some* rule and *some* assignment of its targets to distinct other tokens
+//!   synchronization, except facts (given, not planned: PLATINUm expands goals only), *some*
+//!   rule and *some* assignment of its targets to distinct other tokens, never fillers
 //!   (right timeline and value) make every temporal constraint of the rule entailed and every
 //!   parameter constraint true. Fixing one assignment for all schedules is stronger than asking
 //!   each schedule for its own witnesses; it is what a planner that posts the rule's constraints
 //!   produces. `<!>`/`<?>` describe how the planner obtained a target and are not checked;
-//! - **problem**: facts, goals and observations are matched to distinct plan tokens (same
+//! - **problem**: facts, goals and observations are matched to distinct plan tokens (facts to
+//!   `fact` tokens, and no other token may be a `fact`; same
 //!   timeline and value, parameters equal to the bindings and to each other where a variable is
 //!   shared, problem parameter constraints true, AT windows entailed, problem relations entailed);
 //!   observations are nature's promise, stated exactly: with `[p, q]` the range nature's links
@@ -323,6 +333,7 @@ pub fn validate(domain: &Domain, problem: &Problem, plan: &Plan) -> Report {
     c.timelines();
     c.tokens();
     c.successions();
+    c.external_timelines();
     c.synchronizations();
     c.problem_tokens();
     Report { violations: c.out }
@@ -709,8 +720,36 @@ impl Checker<'_> {
                             .flatten();
                         let expected =
                             fact_window.map_or(val.duration, |w| val.duration.intersect(&w));
+                        // A fact's end window narrower than its duration is nature's promise:
+                        // the link may run from the origin over exactly that window, the
+                        // duration then entailed between the start and every end.
+                        let end_window = (t.role == TokenRole::Fact)
+                            .then(|| {
+                                self.problem.tokens.iter().find(|p| {
+                                    Some(&p.label) == t.label.as_ref()
+                                        && p.timeline == dtl
+                                        && p.value == vid
+                                })
+                            })
+                            .flatten()
+                            .map(|p| {
+                                let sh = |b: Bound| match b {
+                                    Bound::Finite(v) => Bound::Finite(v - self.plan.origin),
+                                    other => other,
+                                };
+                                Interval {
+                                    lb: sh(p.window.end.lb),
+                                    ub: sh(p.window.end.ub),
+                                }
+                            });
+                        let from_origin = |c: &crate::plan::ContingentLink| {
+                            c.activation == TimePointId::ORIGIN
+                                && Some(c.bounds) == end_window
+                                && self.dist.entails(t.start, t.end, expected)
+                        };
                         match contingent {
                             Some(c) if c.activation == t.start && c.bounds == expected => {}
+                            Some(c) if from_origin(c) => {}
                             Some(c) => self.out.push(Violation {
                                 kind: ViolationKind::Duration,
                                 token: Some(t.id),
@@ -804,6 +843,11 @@ impl Checker<'_> {
         let ntok = self.val_of.len();
         for id in 0..ntok {
             let Some(v) = self.val_of[id] else { continue };
+            // Facts are given, not planned: the problem matching checks that a `fact` token
+            // is one of the problem's facts.
+            if self.tok(id).role == TokenRole::Fact {
+                continue;
+            }
             let ti = self.owner[id];
             let (Some(dtl), false) = (self.tl_of[ti], self.plan.timelines[ti].external) else {
                 continue;
@@ -825,6 +869,7 @@ impl Checker<'_> {
                                 j != id
                                     && self.val_of[j] == Some(tg.value)
                                     && self.tl_of[self.owner[j]] == Some(tg.timeline)
+                                    && !is_filler(self.tok(j))
                             })
                             .collect()
                     })
@@ -987,6 +1032,35 @@ impl Checker<'_> {
             .collect();
         let mut vars: Vec<Option<m::ParamValue>> =
             self.problem.vars.iter().map(|v| v.binding).collect();
+        // A `fact` token is exempt from synchronizations, so it must be one of the problem's
+        // facts: the matching is injective and facts match `fact` tokens only, so equal counts
+        // mean every `fact` token is matched.
+        let facts = self
+            .problem
+            .tokens
+            .iter()
+            .filter(|pt| pt.kind == m::TokenKind::Fact)
+            .count();
+        let fact_tokens: Vec<usize> = (0..ntok)
+            .filter(|&j| self.tok(j).role == TokenRole::Fact)
+            .collect();
+        if fact_tokens.len() > facts {
+            let shown: Vec<String> = fact_tokens
+                .iter()
+                .map(|&j| format!("#{j} {}", self.tok(j).display_value()))
+                .collect();
+            self.out.push(Violation {
+                kind: ViolationKind::Problem,
+                token: None,
+                rule: None,
+                message: format!(
+                    "{} tokens are marked as facts ({}), but the problem has {facts}: facts are \
+                     given, every other token must satisfy its synchronizations",
+                    fact_tokens.len(),
+                    shown.join(", ")
+                ),
+            });
+        }
         let mut assign = Vec::new();
         let mut deepest = (0usize, String::new());
         if !self.assign_problem(&ptoks, &cands, &mut assign, &mut vars, &mut deepest) {
@@ -1086,7 +1160,8 @@ impl Checker<'_> {
             }
             let role_ok = match pt.kind {
                 m::TokenKind::Observation => t.role == TokenRole::Observation,
-                _ => t.role != TokenRole::Observation,
+                m::TokenKind::Fact => t.role == TokenRole::Fact,
+                m::TokenKind::Goal => !matches!(t.role, TokenRole::Observation | TokenRole::Fact),
             };
             if !role_ok {
                 note(deepest, k, format!("#{c} has role {:?}", t.role));
@@ -1186,6 +1261,125 @@ impl Checker<'_> {
 }
 
 impl Checker<'_> {
+    /// External timelines are nature's: they start at the origin, every token's end is a
+    /// contingent point, and each filler (an undeclared observation in a gap) is stated
+    /// exactly: the one before a declared observation from the origin over that observation's
+    /// declared start window, with every start of the filler at least its value's least and
+    /// at most its value's most duration before every point of the window; any other from its
+    /// start over its value's duration, bounded. Declared observations are checked with the
+    /// problem's tokens (`states_observation`).
+    fn external_timelines(&mut self) {
+        let d = self.domain;
+        let origin = TimePointId::ORIGIN;
+        let shift = |i: Interval| -> Interval {
+            let sh = |b: Bound| match b {
+                Bound::Finite(v) => Bound::Finite(v - self.plan.origin),
+                other => other,
+            };
+            Interval {
+                lb: sh(i.lb),
+                ub: sh(i.ub),
+            }
+        };
+        let mut found = Vec::new();
+        for (ti, tl) in self.plan.timelines.iter().enumerate() {
+            let (true, Some(dtl)) = (tl.external, self.tl_of[ti]) else {
+                continue;
+            };
+            for (k, t) in tl.tokens.iter().enumerate() {
+                let is_contingent = |x: TimePointId| {
+                    self.plan
+                        .network
+                        .contingents
+                        .iter()
+                        .any(|l| l.contingent == x)
+                };
+                if k == 0 && (is_contingent(t.start) || self.tp_time(t.start) != Interval::ZERO) {
+                    found.push((
+                        t.id,
+                        format!(
+                            "the first token of external timeline {} starts in {}, not at the origin",
+                            tl.qualified_name(),
+                            PlanInterval(self.tp_time(t.start))
+                        ),
+                    ));
+                }
+                let Some(link) = self
+                    .plan
+                    .network
+                    .contingents
+                    .iter()
+                    .find(|l| l.contingent == t.end)
+                else {
+                    found.push((
+                        t.id,
+                        format!(
+                            "{} on external timeline {} ends at a point that is not contingent: \
+                             nature's tokens end when nature says",
+                            t.display_value(),
+                            tl.qualified_name()
+                        ),
+                    ));
+                    continue;
+                };
+                if !is_filler(t) {
+                    continue;
+                }
+                let Some(vid) = self.val_of[t.id.0 as usize] else {
+                    continue;
+                };
+                let dur = d.values[vid].duration;
+                let next_declared = tl.tokens.get(k + 1).and_then(|n| {
+                    self.problem.tokens.iter().find(|pt| {
+                        pt.kind == m::TokenKind::Observation
+                            && pt.timeline == dtl
+                            && Some(&pt.label) == n.label.as_ref()
+                    })
+                });
+                let ok = match next_declared {
+                    Some(pt) => {
+                        let w = shift(pt.window.start);
+                        let from = self.nature_range(t.start);
+                        link.activation == origin
+                            && link.bounds == w
+                            && sum_le(from.ub, dur.lb, w.lb)
+                            && sum_ge(from.lb, dur.ub, w.ub)
+                    }
+                    None => link.activation == t.start && link.bounds == dur && dur.ub.is_finite(),
+                };
+                if !ok {
+                    found.push((
+                        t.id,
+                        format!(
+                            "nature's filler {} on {} has the link t{}→t{} {}; it must run {}",
+                            t.display_value(),
+                            tl.qualified_name(),
+                            link.activation.0,
+                            link.contingent.0,
+                            PlanInterval(link.bounds),
+                            match next_declared {
+                                Some(pt) => format!(
+                                    "from the origin over `{}`'s declared start window {}, \
+                                     every point of it within {} of every start of the filler",
+                                    pt.label,
+                                    PlanInterval(shift(pt.window.start)),
+                                    PlanInterval(dur)
+                                ),
+                                None => format!(
+                                    "from its start over its value's bounded duration {}",
+                                    PlanInterval(dur)
+                                ),
+                            }
+                        ),
+                    ));
+                }
+            }
+        }
+        for (id, message) in found {
+            self.push(ViolationKind::Duration, Some(id), None, message);
+        }
+    }
+
     /// Nature's range of `x` relative to the origin, from the contingent links alone (what
     /// nature may do there, whatever the controller's constraints): a contingent point lies
     /// its link's bounds after its activation; any other point in the window the network
@@ -1253,6 +1447,22 @@ impl Checker<'_> {
         };
         stated && start.includes(&from)
     }
+}
+
+/// One of nature's fillers in a gap of an external timeline: an observation the problem does
+/// not declare. Nature promises nothing of its value, so no rule may rely on it.
+fn is_filler(t: &Token) -> bool {
+    t.role == TokenRole::Observation && t.label.is_none()
+}
+
+/// `x + y <= z`, false when the sum is undefined or beyond the finite range.
+fn sum_le(x: Bound, y: Bound, z: Bound) -> bool {
+    x.checked_add(y).is_some_and(|s| s <= z)
+}
+
+/// `x + y >= z`, likewise.
+fn sum_ge(x: Bound, y: Bound, z: Bound) -> bool {
+    x.checked_add(y).is_some_and(|s| s >= z)
 }
 
 fn note(deepest: &mut (usize, String), k: usize, why: String) {

@@ -166,18 +166,20 @@ fn the_validator_rejects_a_network_that_drops_an_observations_duration() {
     assert!(!r.is_valid(), "{r}");
 }
 
-/// An observation that cannot start where the previous one ends is refused (observations are
-/// laid back to back from the origin), not turned into a plan the validator rejects.
+/// An observation that starts after the origin keeps its declared window (issue 14): nature
+/// fills the gap before it (here `None` on [0, 10]); before, observations were laid back to
+/// back from the origin and this one was refused.
 #[test]
-fn an_observation_starting_off_the_origin_is_refused() {
+fn an_observation_starting_off_the_origin_keeps_its_window() {
     let (d, p) = observation_model("free.ddl", "off-origin.pdl");
-    match plan(&d, &p, &Options::default()) {
-        Err(PlanningError::ObservationLayout { label, why, .. }) => {
-            assert_eq!(label, "v1");
-            assert!(why.contains("start window"), "{why}");
-        }
-        other => panic!("expected an observation layout error, got {other:?}"),
-    }
+    let plan = found(&d, &p);
+    assert!(validate(&d, &p, &plan).is_valid());
+    let v1 = plan
+        .tokens()
+        .find(|t| t.label.as_deref() == Some("v1"))
+        .unwrap();
+    assert_eq!(natures(&plan, v1.start), Interval::finite(10, 10));
+    assert_eq!(natures(&plan, v1.end), Interval::finite(100, 100));
 }
 
 /// A binding outside its type reaches the planner only from a problem the front end did not

@@ -508,6 +508,12 @@ impl GameNet {
         let mut lanes = Vec::new();
         let mut owner: Vec<bool> = alias.iter().map(|&a| a == 0).collect();
         for tl in &plan.timelines {
+            // A timeline without tokens (an external one without observations: nature's,
+            // stating nothing the plan relies on) has no point to execute: no lane, no StateVar,
+            // as the native check has no point for it.
+            if tl.tokens.is_empty() {
+                continue;
+            }
             let name = ident(&format!("{}_{}", tl.component, tl.name));
             let mut points = Vec::new();
             let mut locations = vec!["init".to_string()];

@@ -18,24 +18,57 @@
 //! observation ending before it starts, or breaking a duration the domain states, is not a
 //! scenario the plan must survive, and the game's StateVar monitors would count it as a
 //! violation while the native check would not: the two routes would judge different natures).
-//! Observation `k` of an external timeline (in the order of their start, then end, windows) is
-//! laid back to back after observation `k − 1` (the first at the origin), so its start is the
-//! previous end `e_{k−1}`. The promise is: `e_{k−1}` in its start window `S_k`, its end `e_k`
-//! in its end window `W_k = [a, b]`, and `e_k − e_{k−1}` in `D_k = [l, u]`, the value's duration
-//! bounds within the problem's duration window. An STNU gives each contingent point one
-//! activation, so the plan states observation `k` by one contingent link, chosen from the range
-//! `[p, q]` that the links before give `e_{k−1}` (`[0, 0]` at the origin):
+//! The promise of observation `k` of an external timeline (in the order of their start, then
+//! end, windows) is: its start `s_k` in its declared start window `S_k`, its end `e_k` in its
+//! end window `W_k = [a, b]`, and `e_k − s_k` in `D_k = [l, u]`, the value's duration bounds
+//! within the problem's duration window. The timeline starts at the origin, and each token
+//! starts where the one before ends. With `[p, q]` the range the links before give the
+//! previous boundary (the previous observation's end, or `[0, 0]` at the origin):
+//! - observation `k` *meets* the one before (or starts at the origin) when its start window
+//!   holds all of `[p, q]` and the domain allows the succession: PLATINUm reads consecutive
+//!   observations as contiguous (its `ObservationBehaviorCheckingResolver` rejects a gap
+//!   between two of them as an incomplete behaviour);
+//! - else the gap is nature's: *fillers* along a path of the timeline's transitions (shortest
+//!   first, interior values distinct, at most [`Options::max_gap_path`]). Every filler but the
+//!   last ends by a link from its start over its value's duration (which must be bounded); the
+//!   last one, whose end is `s_k`, by a link from the origin over exactly `S_k`, which requires
+//!   its duration implied (every point of `S_k` at least its value's least and at most its
+//!   most duration after every start nature may give it). The first path so stated is taken;
+//!   none is an error. Fillers are observations too (role `observation`, no label): nature's,
+//!   contingent, never the controller's choice, and since nature promised only `S_k`, not
+//!   which values lead there, no synchronization unifies with a filler;
+//! - `[p, q]` reaching into or past `S_k` (overlapping observations, or a first start window
+//!   that holds the origin and later times) is an error naming the observation.
+//!
+//! An STNU gives each contingent point one activation, so `e_k` gets one link, chosen with
+//! `[p, q]` now nature's range of `s_k`:
 //! - from the origin over `W_k` when the duration is implied: `q + l ≤ a` and `p + u ≥ b`
 //!   (every end of the window is at least `l`, at most `u` after every possible start, so no
 //!   observation ends before it starts or breaks `D_k`);
 //! - else from its start over `D_k` when the window is implied: `p + l ≥ a` and `q + u ≤ b`;
 //! - else both bind (nature's end would be `max`/`min` of the two), no single link states it,
-//!   and planning stops with [`PlanningError::ObservationLayout`] naming the observation; so
-//!   it does when `[p, q]` is not inside `S_k`.
+//!   and planning stops with [`PlanningError::ObservationLayout`] naming the observation.
 //!
-//! Declared windows are never narrowed. The validator checks the same rule on the plan's links
-//! independently. (Issue 14 replaces the back-to-back layout by declared windows with nature's
-//! fillers in the gaps; each of nature's points there gets its link by the same rule.)
+//! Nothing is stated after the last observation: no rule may rely on it, and a filler there
+//! would need an unbounded link. An external timeline without observations has no token:
+//! nature's, unconstrained, relied on by nothing (PLATINUm raises a `MissingObservation` flaw
+//! there; keen plans such a problem, and a rule that needs that timeline finds no token to
+//! unify with, so it has no plan), and the game has no lane for it. Declared windows are never
+//! narrowed. The validator checks the same rules on the plan's links independently.
+//!
+//! **Facts** are given, not planned: PLATINUm's `PlanDataBaseComponent.doSetupProblem`
+//! activates every fact as it stands and marks only goals for expansion
+//! (`setMandatoryExpansion`), so no synchronization applies to a fact (rules may still unify
+//! their targets with facts). A fact on an uncontrollable value of a planned timeline is
+//! nature's promise, as PLATINUm builds it (`TemporalFacade.createTemporalInterval`: start and
+//! end windows from the origin, the duration as a contingent constraint): the controller starts
+//! it, and nature ends it in its end window `W` and within `D` (the value's duration within the
+//! fact's) after its start. One exact link: from its start over `D` when `W` is at least as
+//! wide as `D` (the end window stays a requirement: the controller starts it where `s + D ⊆
+//! W`), else from the origin over `W` with `D` a requirement from its start (the controller
+//! starts it where every end of `W` lies within `D`): of the two, the one whose admissible
+//! starts are not empty (`_Visible() AT [40, 58] [90, 95] [35, 50]`: from the origin over
+//! `[90, 95]`, started in `[45, 55]`).
 //!
 //! **Horizon.** Nothing the plan commits to leaves `[origin, horizon]`: every fact, goal,
 //! expanded target and filler ends inside it; only the last token of a planned timeline, when
@@ -55,7 +88,8 @@
 //!    those tokens' own goals); an expanded target is placed right after its rule is applied,
 //!    unless the rule puts it after the trigger's end (a future obligation: it waits at the
 //!    back of the agenda), so that side choices come after the choices that fail;
-//! 2. *justification* of a token whose value triggers a synchronization: one branch per
+//! 2. *justification* of a goal or a planned token whose value triggers a synchronization
+//!    (facts and observations are given, see *Facts*): one branch per
 //!    alternative rule; then each target in order: unify with a compatible token (same
 //!    timeline and value; earliest first) unless `<!>`, or expand a new token unless `<?>`.
 //!    The rule's temporal and parameter constraints are posted as soon as their tokens are
@@ -83,6 +117,7 @@
 //! completion; a token inserted inside an already completed gap. Search is deterministic: seed 0 keeps the heuristic order, any other seed
 //! shuffles the order of equally ranked branches with a ChaCha generator.
 
+mod nature;
 pub mod params;
 
 use std::collections::VecDeque;
@@ -90,8 +125,9 @@ use std::rc::Rc;
 use std::time::{Duration, Instant};
 
 use domain_lang::model::{
-    Controllability as MCtl, Domain, Id, ParamConstraint, ParamValue as MParam, Problem, SyncParam,
-    SyncRuleId, TargetMode, TimelineId, TokenKind, TransitionParam, ValueId,
+    Controllability as MCtl, Domain, Id, ParamConstraint, ParamValue as MParam, Problem,
+    ProblemTokenId, SyncParam, SyncRuleId, TargetMode, TimelineId, TokenKind, TransitionParam,
+    ValueId,
 };
 use domain_lang::relation::Point;
 use rand::seq::SliceRandom;
@@ -106,6 +142,7 @@ use crate::plan::{
 };
 use crate::temporal::{self, Stn};
 use crate::time::{Bound, Interval};
+use nature::{Item, Link};
 use params::{Params, VarId};
 
 /// Search settings.
@@ -448,58 +485,6 @@ fn latest(b: Interval) -> Interval {
     }
 }
 
-/// The one contingent link that states an observation exactly (module docs, *Observations*).
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-enum ObservationLink {
-    /// From the origin over the end window: the duration is implied.
-    FromOrigin(Interval),
-    /// From the observation's start over its duration: the end window is implied.
-    FromStart(Interval),
-}
-
-/// The link of an observation that starts in `from` (nature's range of the previous boundary,
-/// relative to the origin) with start window `start`, end window `end` and duration bounds
-/// `duration` (the value's, within the problem's). `Ok(None)`: nature cannot do what the
-/// problem says (no plan); `Err`: no single link states it (why, in words).
-fn observation_link(
-    from: Interval,
-    start: Interval,
-    end: Interval,
-    duration: Interval,
-) -> Result<Option<ObservationLink>, String> {
-    if end.is_empty() || duration.is_empty() {
-        return Ok(None);
-    }
-    if !start.includes(&from) {
-        return Err(format!(
-            "it starts where the previous observation of its timeline ends (at the origin for the \
-             first), in {}, but its start window is {}; observations are laid back to back from \
-             the origin",
-            crate::time::PlanInterval(from),
-            crate::time::PlanInterval(start)
-        ));
-    }
-    // `x + y <= z`, false when the sum is undefined or beyond the finite range.
-    let le = |x: Bound, y: Bound, z: Bound| x.checked_add(y).is_some_and(|s| s <= z);
-    let ge = |x: Bound, y: Bound, z: Bound| x.checked_add(y).is_some_and(|s| s >= z);
-    // Every end in the window is at least `l` and at most `u` after every possible start.
-    if le(from.ub, duration.lb, end.lb) && ge(from.lb, duration.ub, end.ub) {
-        return Ok(Some(ObservationLink::FromOrigin(end)));
-    }
-    // Every start plus every duration lands inside the window.
-    if ge(from.lb, duration.lb, end.lb) && le(from.ub, duration.ub, end.ub) {
-        return Ok(Some(ObservationLink::FromStart(duration)));
-    }
-    Err(format!(
-        "nature ends it in its end window {} and {} after its start, which lies in {}; both \
-         bind nature's choice, and no single contingent link states both (make the window cover \
-         every start plus every duration, or the duration cover every end from every start)",
-        crate::time::PlanInterval(end),
-        crate::time::PlanInterval(duration),
-        crate::time::PlanInterval(from)
-    ))
-}
-
 /// A parameter value as the problem writes it.
 fn show_param(d: &Domain, v: MParam) -> String {
     match v {
@@ -660,7 +645,11 @@ impl Search<'_> {
             return Ok(None);
         }
         let external = d.timelines[tl].external;
-        if role == TokenRole::Observation {
+        // Nature's tokens of the problem are linked by the caller (module docs,
+        // *Observations*, *Facts*).
+        if role == TokenRole::Observation
+            || (role == TokenRole::Fact && v.controllability == MCtl::Uncontrollable)
+        {
             return Ok(Some(idx));
         }
         if v.controllability == MCtl::Uncontrollable || external {
@@ -740,10 +729,10 @@ impl Search<'_> {
                 horizon: p.horizon,
             }));
         }
-        let mut obs: Vec<Vec<usize>> = vec![Vec::new(); ntl];
+        let mut obs: Vec<Vec<(usize, ProblemTokenId)>> = vec![Vec::new(); ntl];
         let mut obs_link: Vec<usize> = vec![usize::MAX; p.tokens.len()];
         let mut places: Vec<u32> = Vec::new();
-        for pt in p.tokens.iter() {
+        for (pid, pt) in p.tokens.iter_enumerated() {
             let args: Args = pt.args.iter().map(|a| VarId(a.0)).collect();
             let role = match pt.kind {
                 TokenKind::Fact => TokenRole::Fact,
@@ -767,7 +756,7 @@ impl Search<'_> {
                 let e = st.toks[idx as usize].end;
                 obs_link[idx as usize] = self.contingents.len();
                 self.contingents.push((ORIGIN, e, Interval::ANY));
-                obs[pt.timeline.index()].push(idx as usize);
+                obs[pt.timeline.index()].push((idx as usize, pid));
                 continue;
             }
             let (s, e) = (st.toks[idx as usize].start, st.toks[idx as usize].end);
@@ -781,14 +770,25 @@ impl Search<'_> {
                 return Ok(None);
             }
             if v.controllability == MCtl::Uncontrollable && role == TokenRole::Fact {
-                // The problem states what nature does for this token: narrow its contingent link.
-                let Some(c) = self.contingents.iter_mut().rev().find(|c| c.1 == e) else {
-                    return Err(Stop::Error(PlanningError::Internal(format!(
-                        "fact {} of an uncontrollable value has no contingent link",
-                        pt.label
-                    ))));
+                // Nature's promise (module docs, *Facts*): one exact link, the other bound a
+                // requirement on the start the controller places.
+                let duration = v.duration.intersect(&pt.window.duration);
+                let Some(link) = nature::fact_link(shift(pt.window.end), duration) else {
+                    return Ok(None);
                 };
-                c.2 = c.2.intersect(&pt.window.duration);
+                let ok = match link {
+                    Link::FromStart(b) => {
+                        self.contingents.push((s, e, b));
+                        self.stn_post(s, e, self.nature(b))?
+                    }
+                    Link::FromOrigin(b) => {
+                        self.contingents.push((ORIGIN, e, b));
+                        self.stn_post(ORIGIN, e, self.nature(b))? && self.require(s, e, duration)?
+                    }
+                };
+                if !ok {
+                    return Ok(None);
+                }
             } else if !pt.window.duration.includes(&v.duration)
                 && !self.require(s, e, pt.window.duration)?
             {
@@ -805,83 +805,13 @@ impl Search<'_> {
             (t.role != TokenRole::Fact, rank[t.tl.index()])
         });
         st.agenda.extend(places.into_iter().map(Flaw::Place));
-        for (tl, list) in obs.iter_mut().enumerate() {
+        for (tl, list) in obs.iter().enumerate() {
             if list.is_empty() {
                 continue;
             }
-            let problem_token = |i: usize| {
-                p.tokens
-                    .iter()
-                    .find(|pt| Some(pt.label.as_str()) == st.toks[i].label.as_deref())
-            };
-            let mut keyed = Vec::with_capacity(list.len());
-            for &i in list.iter() {
-                let Some(pt) = problem_token(i) else {
-                    return Err(Stop::Error(PlanningError::Internal(
-                        "an observation token without its problem token".into(),
-                    )));
-                };
-                keyed.push(((pt.window.start.lb, pt.window.end.lb), i, pt));
-            }
-            keyed.sort_by_key(|k| k.0);
-            *list = keyed.iter().map(|k| k.1).collect();
-            let first = st.toks[list[0]].start;
-            if !self.require(ORIGIN, first, Interval::ZERO)? {
+            if !self.lay_out(&mut st, TimelineId::from_index(tl), list, &obs_link, &shift)? {
                 return Ok(None);
             }
-            // Nature's range of the current boundary (the origin first), from its links only.
-            let mut range = Interval::ZERO;
-            let mut prev: Option<&domain_lang::model::ProblemToken> = None;
-            for (k, &(_, i, pt)) in keyed.iter().enumerate() {
-                let (s, e) = (st.toks[i].start, st.toks[i].end);
-                if k > 0 {
-                    let a = st.toks[keyed[k - 1].1].end;
-                    st.uf[s as usize] = a;
-                    if !self.stn_post(a, s, Interval::ZERO)? {
-                        return Ok(None);
-                    }
-                }
-                let duration = d.values[pt.value].duration.intersect(&pt.window.duration);
-                let link = observation_link(
-                    range,
-                    shift(pt.window.start),
-                    shift(pt.window.end),
-                    duration,
-                )
-                .map_err(|why| {
-                    Stop::Error(PlanningError::ObservationLayout {
-                        label: pt.label.clone(),
-                        after: prev.map(|q| q.label.clone()),
-                        why,
-                    })
-                })?;
-                let Some(link) = link else {
-                    return Ok(None);
-                };
-                let (from, bounds) = match link {
-                    ObservationLink::FromOrigin(b) => (ORIGIN, b),
-                    ObservationLink::FromStart(b) => (s, b),
-                };
-                self.contingents[obs_link[i]] = (from, e, bounds);
-                if !self.stn_post(from, e, self.nature(bounds))? {
-                    return Ok(None);
-                }
-                range = match link {
-                    ObservationLink::FromOrigin(b) => b,
-                    ObservationLink::FromStart(b) => Interval {
-                        lb: range.lb.checked_add(b.lb).unwrap_or(Bound::NegInf),
-                        ub: range.ub.checked_add(b.ub).unwrap_or(Bound::PosInf),
-                    },
-                };
-                prev = Some(pt);
-            }
-            for &i in list.iter() {
-                st.toks[i].placed = true;
-            }
-            st.seq[tl] = Rc::new(list.iter().map(|&i| i as u32).collect());
-            st.joined[tl] = Rc::new(vec![true; list.len().saturating_sub(1)]);
-            st.start_closed[tl] = true;
-            st.end_closed[tl] = true;
         }
         for t in &p.temporal {
             let (a, b) = (t.from.token.0, t.to.token.0);
@@ -907,6 +837,88 @@ impl Search<'_> {
             }
         }
         Ok(Some(st))
+    }
+
+    /// The tokens of external timeline `tl`: its declared observations `list` (token, problem
+    /// token) with nature's fillers in the gaps, chained from the origin, each end linked by
+    /// [`nature::layout`]'s rule; `obs_link[token]` is the slot of its contingent link.
+    fn lay_out(
+        &mut self,
+        st: &mut State,
+        tl: TimelineId,
+        list: &[(usize, ProblemTokenId)],
+        obs_link: &[usize],
+        shift: &dyn Fn(Interval) -> Interval,
+    ) -> Result<bool, Stop> {
+        let p = self.p;
+        let declared: Vec<(usize, &domain_lang::model::ProblemToken)> =
+            list.iter().map(|&(i, pid)| (i, &p.tokens[pid])).collect();
+        let items = nature::layout(self.d, tl, &declared, shift, |from, to| {
+            self.paths(tl, from, Some(to))
+        })
+        .map_err(|(label, after, why)| {
+            Stop::Error(PlanningError::ObservationLayout { label, after, why })
+        })?;
+        let Some(items) = items else {
+            return Ok(false);
+        };
+        let mut seq: Vec<u32> = Vec::with_capacity(items.len());
+        let mut prev_end: Option<u32> = None;
+        for item in items {
+            let (i, link) = match item {
+                Item::Observation { index, link } => (index as u32, link),
+                Item::Filler { value, link } => {
+                    let Some(f) =
+                        self.new_token(st, tl, value, None, TokenRole::Observation, prev_end)?
+                    else {
+                        return Ok(false);
+                    };
+                    self.contingents
+                        .push((ORIGIN, st.toks[f as usize].end, Interval::ANY));
+                    (f, link)
+                }
+            };
+            let (s, e) = (st.toks[i as usize].start, st.toks[i as usize].end);
+            match prev_end {
+                // A filler was created at the previous end already.
+                Some(a) if a == s => {}
+                Some(a) => {
+                    st.uf[s as usize] = a;
+                    if !self.stn_post(a, s, Interval::ZERO)? {
+                        return Ok(false);
+                    }
+                }
+                None => {
+                    if !self.require(ORIGIN, s, Interval::ZERO)? {
+                        return Ok(false);
+                    }
+                }
+            }
+            // A declared observation's link keeps its slot (the plan's links in token order);
+            // a filler's is the last one pushed.
+            let slot = obs_link
+                .get(i as usize)
+                .copied()
+                .filter(|&x| x != usize::MAX)
+                .unwrap_or(self.contingents.len() - 1);
+            let from = match link {
+                Link::FromOrigin(_) => ORIGIN,
+                Link::FromStart(_) => s,
+            };
+            self.contingents[slot] = (from, e, link.bounds());
+            if !self.stn_post(from, e, self.nature(link.bounds()))? {
+                return Ok(false);
+            }
+            st.toks[i as usize].placed = true;
+            seq.push(i);
+            prev_end = Some(e);
+        }
+        let tl = tl.index();
+        st.joined[tl] = Rc::new(vec![true; seq.len().saturating_sub(1)]);
+        st.seq[tl] = Rc::new(seq);
+        st.start_closed[tl] = true;
+        st.end_closed[tl] = true;
+        Ok(true)
     }
 
     fn order<T>(&mut self, v: &mut [T]) {
@@ -1113,7 +1125,9 @@ impl Search<'_> {
 
     fn justify(&mut self, st: State, t: u32) -> Expand {
         let tok = &st.toks[t as usize];
-        if tok.role == TokenRole::Observation {
+        // Facts are given, not planned (module docs, *Facts*): only goals and the tokens the
+        // search adds are justified.
+        if matches!(tok.role, TokenRole::Observation | TokenRole::Fact) {
             return Expand::Next(st);
         }
         let Some(sync) = self.d.synchronization(tok.tl, tok.value) else {
@@ -1264,10 +1278,15 @@ impl Search<'_> {
         if tg.mode != TargetMode::New {
             cands = (0..st.toks.len() as u32)
                 .filter(|&j| {
+                    let tok = &st.toks[j as usize];
+                    // Nature's fillers promise nothing of their values (module docs,
+                    // *Observations*): no rule relies on them.
+                    let filler = tok.role == TokenRole::Observation && tok.label.is_none();
                     j != trigger
                         && !assigned.contains(&j)
-                        && st.toks[j as usize].tl == tg.timeline
-                        && st.toks[j as usize].value == tg.value
+                        && tok.tl == tg.timeline
+                        && tok.value == tg.value
+                        && !filler
                 })
                 .filter(|&j| {
                     // Skip the candidates whose parameters surely clash (no branch to clone).
