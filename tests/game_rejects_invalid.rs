@@ -107,6 +107,8 @@ fn bases() -> &'static [Base] {
             ("fixed.ddl", "narrow-duration.pdl"),
             ("free.ddl", "narrow-duration.pdl"),
             ("fixed.ddl", "wide-window.pdl"),
+            // Nature's filler before the first observation (issue 14).
+            ("free.ddl", "off-origin.pdl"),
         ] {
             let read = |f: &str| std::fs::read_to_string(dir.join(f)).unwrap();
             out.extend(load(&format!("{ddl}+{pdl}"), &read(ddl), &read(pdl)));
@@ -428,6 +430,8 @@ fn both_dc_routes_read_the_observations_durations() {
         ("fixed.ddl", "narrow-duration.pdl"),
         ("free.ddl", "narrow-duration.pdl"),
         ("fixed.ddl", "wide-window.pdl"),
+        // Nature's filler before the first observation (issue 14).
+        ("free.ddl", "off-origin.pdl"),
     ] {
         let (d, p) = (dir.join(ddl), dir.join(pdl));
         let out = support::keen(&[
@@ -497,9 +501,12 @@ fn root_failures_are_reported_as_what_they_are() {
         "--domain",
         dir.join("free.ddl").to_str().unwrap(),
         "--problem",
-        dir.join("off-origin.pdl").to_str().unwrap(),
+        dir.join("overlap.pdl").to_str().unwrap(),
     ]);
     let text = String::from_utf8_lossy(&out.stdout);
     assert_eq!(out.status.code(), Some(2), "{text}");
-    assert!(text.contains("its start window is [10, 10]"), "{text}");
+    assert!(
+        text.contains("observation `n2` (after `v1`)") && text.contains("[10, 20]"),
+        "{text}"
+    );
 }
