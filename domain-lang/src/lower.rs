@@ -65,6 +65,9 @@
 //! | W0204 | constraint without variables that always holds |
 //! | W0205 | a second `PROBLEM` / a `DOMAIN` block in the problem input, ignored |
 //! | W0206 | a parameter variable repeated in a `VALUE` head, ignored (PLATINUm does): the name stays the first parameter's |
+//! | W0207 | unknown timeline tag, ignored |
+//! | W0208 | `trex_external` on a timeline whose type a planned timeline shares: its activities are uncontrollable on both |
+//! | W0209 | contradictory timeline tags: the one leaving more to nature wins |
 
 // A `Diagnostic` is large, but errors are the cold path and are pushed as they are.
 #![allow(clippy::result_large_err)]
@@ -294,6 +297,96 @@ struct Cx {
 impl Cx {
     fn push(&mut self, d: Diagnostic) {
         self.diags.push(d);
+    }
+
+    /// A timeline's tags, as the field uses them:
+    /// - `uncontrollable` (PLATINUm's external state variable) and `external` (the paper's
+    ///   "external state variables", the orbit of the RSA domains): an external timeline,
+    ///   whose tokens are observations;
+    /// - `functional`: a goal-level timeline (planned, controllable);
+    /// - `trex_external`: a planned timeline whose bounded activities are uncontrollable
+    ///   (`delegated_activities`);
+    /// - `primitive`, `trex_internal`, `dispatch_asap`, `trex_internal_dispatch_asap`: planned
+    ///   and controllable (T-REX's ownership and dispatch hints; keen's controllers dispatch
+    ///   as their strategy says);
+    /// - anything else: W0207, ignored.
+    ///
+    /// Contradictory tags (W0209) resolve to the reading with the most uncertainty: external,
+    /// then `trex_external`.
+    fn timeline_tags(&mut self, tags: &[ast::Flag]) -> TimelineTags {
+        const PLANNED: [&str; 4] = [
+            "primitive",
+            "trex_internal",
+            "dispatch_asap",
+            "trex_internal_dispatch_asap",
+        ];
+        let mut out = TimelineTags {
+            external: None,
+            functional: false,
+            delegated: None,
+        };
+        let mut planned: Option<&ast::Flag> = None;
+        for f in tags {
+            match f.text() {
+                "uncontrollable" | "external" => {
+                    if out.external.is_none() {
+                        out.external = Some((f.text().to_string(), f.span()));
+                    }
+                }
+                "functional" => {
+                    out.functional = true;
+                    planned.get_or_insert(f);
+                }
+                "trex_external" => {
+                    out.delegated.get_or_insert(f.span());
+                }
+                t if PLANNED.contains(&t) => {
+                    if t.starts_with("trex_internal") || planned.is_none() {
+                        planned = Some(f);
+                    }
+                }
+                other => self.push(
+                    Diagnostic::warning(
+                        "W0207",
+                        format!("unknown timeline tag `{other}` is ignored"),
+                        f.span(),
+                    )
+                    .with_label("the timeline is planned and controllable")
+                    .with_help(
+                        "known tags: uncontrollable, external, functional, primitive, \
+                         trex_external, trex_internal, dispatch_asap",
+                    ),
+                ),
+            }
+        }
+        let contradiction = match (&out.external, out.delegated, planned) {
+            (Some((e, es)), Some(ds), _) => Some((e.clone(), *es, "trex_external".to_string(), ds)),
+            (Some((e, es)), None, Some(p)) if p.text() != "dispatch_asap" => {
+                Some((e.clone(), *es, p.text().to_string(), p.span()))
+            }
+            (None, Some(ds), Some(p)) if p.text().starts_with("trex_internal") => Some((
+                "trex_external".to_string(),
+                ds,
+                p.text().to_string(),
+                p.span(),
+            )),
+            _ => None,
+        };
+        if let Some((wins, ws, loses, ls)) = contradiction {
+            self.push(
+                Diagnostic::warning(
+                    "W0209",
+                    format!("timeline tags `{wins}` and `{loses}` contradict each other"),
+                    ls,
+                )
+                .with_secondary(ws, "this one wins: it leaves more to nature")
+                .with_label("ignored"),
+            );
+        }
+        if out.external.is_some() {
+            out.delegated = None;
+        }
+        out
     }
 
     /// Mark the variables of a decision that failed to resolve.
@@ -872,6 +965,13 @@ fn all_flags<'a, 't>(t: &'a ast::TokenDecl<'t>) -> impl Iterator<Item = ast::Fla
         .flat_map(|l| l.flags.iter().cloned())
 }
 
+/// What a timeline's tags say (see [`Cx::timeline_tags`]).
+struct TimelineTags {
+    external: Option<(String, Span)>,
+    functional: bool,
+    delegated: Option<Span>,
+}
+
 /// Relation constraints between two operands mapped to tokens.
 fn temporal<T: Copy>(
     kind: RelationKind,
@@ -1032,9 +1132,74 @@ impl DomainLowerer {
                 self.component(c);
             }
         }
+        self.delegated_activities();
         for it in items() {
             if let ast::DomainItem::Synchronize(s) = it {
                 self.synchronize(s);
+            }
+        }
+    }
+
+    /// The bounded activities of `trex_external` timelines are nature's (GOAC: the functional
+    /// layer reports when `GoingTo`, `MovingTo`, `TakingPicture`, `Communicating` end; the
+    /// paper gives these, and only these, a tolerance on their end). Controllability belongs to
+    /// a value of a type, so a type that a `trex_external` timeline shares with a planned one
+    /// makes the activity uncontrollable on both: the conservative reading, since a plan that
+    /// is dynamically controllable with more of nature's choices is so with fewer.
+    fn delegated_activities(&mut self) {
+        for tl in self.dom.timelines.ids() {
+            let Some(span) = self.dom.timelines[tl].delegated else {
+                continue;
+            };
+            let ty = self.dom.timeline_type(tl);
+            if self.dom.component_types[ty].kind.is_resource() {
+                continue;
+            }
+            let others: Vec<TimelineId> = self
+                .dom
+                .timelines
+                .ids()
+                .filter(|&o| {
+                    let t = &self.dom.timelines[o];
+                    t.delegated.is_none() && !t.external && self.dom.timeline_type(o) == ty
+                })
+                .collect();
+            let mut changed = Vec::new();
+            for &v in &self.dom.component_types[ty].values {
+                let val = &mut self.dom.values[v];
+                if val.controllability_source == ControllabilitySource::Default
+                    && val.duration.ub != crate::time::Bound::PosInf
+                {
+                    val.controllability = Controllability::Uncontrollable;
+                    val.controllability_source = ControllabilitySource::Tag {
+                        tag: "trex_external".to_string(),
+                        timeline: tl,
+                        span,
+                    };
+                    changed.push(val.name.clone());
+                }
+            }
+            if let (Some(&other), false) = (others.first(), changed.is_empty()) {
+                let names = changed
+                    .iter()
+                    .map(|n| format!("`{n}`"))
+                    .collect::<Vec<_>>()
+                    .join(", ");
+                self.cx.push(
+                    Diagnostic::warning(
+                        "W0208",
+                        format!(
+                            "`trex_external` makes {names} uncontrollable on every timeline of type `{}`",
+                            self.dom.component_types[ty].name
+                        ),
+                        span,
+                    )
+                    .with_secondary(
+                        self.dom.timelines[other].span,
+                        "a planned timeline of the same type: uncontrollable here too",
+                    )
+                    .with_help("give the delegated timeline a type of its own to keep the others controllable"),
+                );
             }
         }
     }
@@ -1196,16 +1361,24 @@ impl DomainLowerer {
                         continue;
                     }
                     seen.insert(sig.name.text, sig.span);
-                    let controllability = if sig.name.text.starts_with('_') {
-                        Controllability::Uncontrollable
-                    } else {
-                        Controllability::Controllable
-                    };
+                    let (controllability, controllability_source) =
+                        if sig.name.text.starts_with('_') {
+                            (
+                                Controllability::Uncontrollable,
+                                ControllabilitySource::Prefix,
+                            )
+                        } else {
+                            (
+                                Controllability::Controllable,
+                                ControllabilitySource::Default,
+                            )
+                        };
                     values.push(self.dom.values.push(Value {
                         name: sig.name.text.to_owned(),
                         component_type: id,
                         params,
                         controllability,
+                        controllability_source,
                         duration: DEFAULT_DURATION,
                         transitions: Vec::new(),
                         defined: false,
@@ -1312,6 +1485,7 @@ impl DomainLowerer {
                     component_type: id,
                     params: vec![ty],
                     controllability: Controllability::Controllable,
+                    controllability_source: ControllabilitySource::Default,
                     duration: DEFAULT_DURATION,
                     transitions: Vec::new(),
                     defined: true,
@@ -1397,7 +1571,7 @@ impl DomainLowerer {
                 );
                 None
             }
-            (Some(_), None) => Some(Controllability::Uncontrollable),
+            (Some(us), None) => Some((Controllability::Uncontrollable, us)),
             (None, Some(cs)) => {
                 if underscore {
                     self.cx.push(
@@ -1412,7 +1586,7 @@ impl DomainLowerer {
                         .with_label("explicit flag wins"),
                     );
                 }
-                Some(Controllability::Controllable)
+                Some((Controllability::Controllable, cs))
             }
             (None, None) => None,
         };
@@ -1459,8 +1633,9 @@ impl DomainLowerer {
             .map(|m| self.meets(v, &head_vars, m))
             .unwrap_or_default();
         let val = &mut self.dom.values[v];
-        if let Some(c) = controllability {
+        if let Some((c, marker)) = controllability {
             val.controllability = c;
+            val.controllability_source = ControllabilitySource::Marker(marker);
         }
         if let Some(d) = duration {
             val.duration = d;
@@ -1633,14 +1808,16 @@ impl DomainLowerer {
                 self.cx.duplicate("timeline", &t.name, s);
                 continue;
             }
-            let tags: Vec<String> = t.tags.iter().map(|f| f.text().to_string()).collect();
+            let tags = self.cx.timeline_tags(&t.tags);
             timelines.push(self.dom.timelines.push(Timeline {
                 name: t.name.text.to_owned(),
                 component: id,
                 kind: t.kind.keyword().to_string(),
-                external: tags.iter().any(|t| t == "uncontrollable"),
-                functional: tags.iter().any(|t| t == "functional"),
-                tags,
+                external: tags.external.is_some(),
+                external_tag: tags.external,
+                functional: tags.functional,
+                delegated: tags.delegated,
+                tags: t.tags.iter().map(|f| f.text().to_string()).collect(),
                 span: t.name.span,
             }));
         }

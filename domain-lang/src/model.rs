@@ -323,8 +323,53 @@ impl ComponentKind {
 pub enum Controllability {
     /// The plan chooses the duration within its bounds.
     Controllable,
-    /// Nature chooses the duration within its bounds (contingent): `<u>` or a leading `_`.
+    /// Nature chooses the duration within its bounds (contingent): `<u>`, a leading `_`, or
+    /// a bounded activity of a `trex_external` timeline (see [`ControllabilitySource`]).
     Uncontrollable,
+}
+
+/// Why a value has its [`Controllability`]: the first of these that applies decides.
+///
+/// 1. a `<u>` / `<c>` marker on its `VALUE` head;
+/// 2. a leading `_` in its name (PLATINUm's convention: uncontrollable);
+/// 3. a `trex_external` tag on a timeline of its type, when its maximum duration is finite
+///    (an activity whose end the functional layer reports; one without an upper bound is a
+///    state the controller leaves by commanding its successor, so it stays controllable);
+/// 4. otherwise controllable.
+#[derive(Clone, Debug, PartialEq, Eq, Serialize)]
+pub enum ControllabilitySource {
+    /// No marker, prefix or tag applies: the plan decides.
+    Default,
+    /// The name starts with `_`.
+    Prefix,
+    /// `<u>` or `<c>` on the `VALUE` head (this span).
+    Marker(Span),
+    /// A tag (`trex_external`) of this timeline, whose type declares the value.
+    Tag {
+        /// The tag as written.
+        tag: String,
+        /// The first timeline so tagged.
+        timeline: TimelineId,
+        /// Span of the tag.
+        span: Span,
+    },
+}
+
+impl ControllabilitySource {
+    /// A short account: `default`, `prefix _`, `marker <u>`, `tag trex_external on C.tl`.
+    pub fn describe(&self, domain: &Domain, c: Controllability) -> String {
+        match self {
+            ControllabilitySource::Default => "default".to_string(),
+            ControllabilitySource::Prefix => "prefix `_`".to_string(),
+            ControllabilitySource::Marker(_) => match c {
+                Controllability::Uncontrollable => "marker `<u>`".to_string(),
+                Controllability::Controllable => "marker `<c>`".to_string(),
+            },
+            ControllabilitySource::Tag { tag, timeline, .. } => {
+                format!("tag `{tag}` on {}", domain.timeline_name(*timeline))
+            }
+        }
+    }
 }
 
 /// A value (state) of a component type.
@@ -338,6 +383,8 @@ pub struct Value {
     pub params: Vec<ParamTypeId>,
     /// Controllable or contingent duration.
     pub controllability: Controllability,
+    /// Why it has that controllability.
+    pub controllability_source: ControllabilitySource,
     /// `[dmin, dmax]`: finite, non-negative `dmin`; `dmax` finite or `+INF`.
     pub duration: Interval,
     /// Allowed successors (the `MEETS` block), in source order.
@@ -392,11 +439,16 @@ pub struct Timeline {
     pub component: ComponentId,
     /// `FLEXIBLE`, `BOUNDED`, `ESTA_LIGHT`, … as written (the planner treats all alike).
     pub kind: String,
-    /// External (tag `uncontrollable`): the planner never adds tokens; they come from the
-    /// problem as observations whose times are nature's.
+    /// External (tag `uncontrollable` or `external`): the planner never adds tokens; they
+    /// come from the problem as observations whose times are nature's.
     pub external: bool,
+    /// The tag that makes it external, with its span.
+    pub external_tag: Option<(String, Span)>,
     /// Tag `functional`: a goal-level timeline.
     pub functional: bool,
+    /// Tag `trex_external` (with its span): a planned timeline whose bounded activities end
+    /// when the functional layer says (see [`ControllabilitySource`]).
+    pub delegated: Option<Span>,
     /// Every tag as written.
     pub tags: Vec<String>,
     /// Span of the name.

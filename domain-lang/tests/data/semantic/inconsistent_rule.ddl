@@ -1,4 +1,4 @@
-// E0408: a 5-10 long trigger must contain a target that lasts at least 20
+// W0408: a 5-10 long trigger must contain a target that lasts at least 20
 DOMAIN Base {
 	TEMPORAL_MODULE tm = [0, 100], 100;
 	PAR_TYPE EnumerationParameterType location = { base, site1, site2 };
