@@ -169,10 +169,7 @@ pub fn run(req: &DcRequest) -> DcOutcome {
         Algorithm::Morris => "morris",
         Algorithm::Rul => "rul",
     };
-    let semantics = match req.semantics {
-        Semantics::Standard => "standard",
-        Semantics::InstantaneousReaction => "instantaneous-reaction",
-    };
+    let semantics = req.semantics;
     let stdout = if req.json {
         let value = json!({
             "file": name,

@@ -74,11 +74,32 @@ enum DcRoutes {
     Both,
 }
 
-/// The DC semantics asked of both routes.
+/// The values of `--semantics`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
 enum SemanticsArg {
     Standard,
     Instantaneous,
+}
+
+/// `--semantics`, the same flag on every command that judges, builds or runs a controller.
+#[derive(Clone, Copy, Debug, clap::Args)]
+struct SemanticsFlag {
+    /// When the controller may react to an observation: standard, strictly after it (the
+    /// default); instantaneous, at the same instant (UPPAAL-TIGA's reading, the paper's
+    /// setting). A controller runs only under the semantics it was synthesized in.
+    #[arg(long, value_enum, default_value_t = SemanticsArg::Standard)]
+    semantics: SemanticsArg,
+}
+
+impl SemanticsFlag {
+    /// The one mapping of the flag's values to the library's semantics.
+    fn get(self) -> keen::planner::temporal::Semantics {
+        use keen::planner::temporal::Semantics;
+        match self.semantics {
+            SemanticsArg::Standard => Semantics::Standard,
+            SemanticsArg::Instantaneous => Semantics::InstantaneousReaction,
+        }
+    }
 }
 
 #[derive(Subcommand)]
@@ -147,6 +168,8 @@ enum Command {
         /// pipeline then stops after the DC stages, exit 1).
         #[arg(long)]
         allow_non_dc: bool,
+        #[command(flatten)]
+        semantics: SemanticsFlag,
     },
     /// Verify a plan file against its domain and problem (independent validator) and judge
     /// its dynamic controllability: natively (STNU check), by its timed game, or both.
@@ -177,10 +200,8 @@ enum Command {
         /// The DC routes: the native STNU check, the timed game, or both (which must agree).
         #[arg(long, value_enum, default_value_t = DcRoutes::Both)]
         dc: DcRoutes,
-        /// standard: the controller reacts strictly after an observation; instantaneous: at
-        /// the same instant.
-        #[arg(long, value_enum, default_value_t = SemanticsArg::Standard)]
-        semantics: SemanticsArg,
+        #[command(flatten)]
+        semantics: SemanticsFlag,
         /// When not DC, print why: the native conflict cycle, the game's counter-strategy.
         #[arg(long)]
         explain: bool,
@@ -286,10 +307,8 @@ enum Command {
         /// DC-checking algorithm: Morris 2014 (cubic) or RUL⁻ (fast).
         #[arg(long, value_parser = ["morris", "rul"], default_value = "rul")]
         algorithm: String,
-        /// standard: the controller reacts strictly after an observation; instantaneous: at
-        /// the same instant (the CSTNU Tool's reading).
-        #[arg(long, value_parser = ["standard", "instantaneous"], default_value = "standard")]
-        semantics: String,
+        #[command(flatten)]
+        semantics: SemanticsFlag,
         /// Print the conflict (a semi-reducible negative cycle of original links) when not DC.
         #[arg(long)]
         explain: bool,
@@ -328,6 +347,8 @@ enum Command {
         /// Time limit of the game solver for `--kind strategy`, seconds.
         #[arg(long, default_value_t = 10)]
         timeout: u64,
+        #[command(flatten)]
+        semantics: SemanticsFlag,
     },
     /// Play a controller against nature and check every plan constraint on each run.
     ///
@@ -351,6 +372,8 @@ enum Command {
         /// Output format.
         #[arg(long, value_enum, default_value_t = Format::Text)]
         format: Format,
+        #[command(flatten)]
+        semantics: SemanticsFlag,
     },
     /// Write the timed game of a plan (Plan, StateVar and Observer automata; standard-DC
     /// encoding, see keen::encode) with its `.q` query, and print the model size.
@@ -386,6 +409,8 @@ enum Command {
         /// controller.json.
         #[arg(long)]
         controller: std::path::PathBuf,
+        #[command(flatten)]
+        semantics: SemanticsFlag,
     },
     /// The paper's benchmark (§6): every rover instance of the grid through the pipeline, in
     /// parallel; results.csv, results.md (Figures 4-8 as tables), one SVG chart per figure
@@ -430,6 +455,8 @@ enum Command {
         /// Output directory.
         #[arg(long)]
         out: std::path::PathBuf,
+        #[command(flatten)]
+        semantics: SemanticsFlag,
     },
 }
 
@@ -452,6 +479,7 @@ fn run(cli: Cli) -> ExitCode {
             runs,
             sim_seed,
             allow_non_dc,
+            semantics,
         } => {
             use keen::pipeline::{ControllerChoice, Only};
             let req = keen::plan_cmd::PlanRequest {
@@ -479,6 +507,7 @@ fn run(cli: Cli) -> ExitCode {
                 max_states,
                 runs,
                 sim_seed,
+                semantics: semantics.get(),
             };
             let o = keen::plan_cmd::plan_command(&req);
             print_out(&o.stdout);
@@ -496,7 +525,6 @@ fn run(cli: Cli) -> ExitCode {
             max_states,
         } => {
             use keen::plan_cmd::{DcRoutes as Routes, VerifyRequest};
-            use keen::planner::temporal::Semantics;
             let o = keen::plan_cmd::verify_command(&VerifyRequest {
                 domain,
                 problem,
@@ -507,10 +535,7 @@ fn run(cli: Cli) -> ExitCode {
                     DcRoutes::Game => Routes::Game,
                     DcRoutes::Both => Routes::Both,
                 },
-                semantics: match semantics {
-                    SemanticsArg::Standard => Semantics::Standard,
-                    SemanticsArg::Instantaneous => Semantics::InstantaneousReaction,
-                },
+                semantics: semantics.get(),
                 explain,
                 max_states: Some(max_states),
             });
@@ -617,7 +642,7 @@ fn run(cli: Cli) -> ExitCode {
             dispatchable,
             format,
         } => {
-            use keen::planner::temporal::{Algorithm, Semantics};
+            use keen::planner::temporal::Algorithm;
             let o = keen::dc::run(&keen::dc::DcRequest {
                 file,
                 algorithm: if algorithm == "morris" {
@@ -625,11 +650,7 @@ fn run(cli: Cli) -> ExitCode {
                 } else {
                     Algorithm::Rul
                 },
-                semantics: if semantics == "standard" {
-                    Semantics::Standard
-                } else {
-                    Semantics::InstantaneousReaction
-                },
+                semantics: semantics.get(),
                 explain,
                 dispatchable,
                 json: format == Format::Json,
@@ -644,13 +665,21 @@ fn run(cli: Cli) -> ExitCode {
             out,
             kind,
             timeout,
+            semantics,
         } => {
             let opts = keen::tga::game::SolveOptions {
                 timeout: Some(std::time::Duration::from_secs(timeout)),
                 ..Default::default()
             };
             let strategy = (kind == "strategy").then_some(&opts);
-            let o = keen::exec::synthesize_kind_command(&domain, &problem, &plan, &out, strategy);
+            let o = keen::exec::synthesize_kind_command(
+                &domain,
+                &problem,
+                &plan,
+                &out,
+                strategy,
+                semantics.get(),
+            );
             print_out(&o.stdout);
             print_err(&o.stderr);
             ExitCode::from(o.code)
@@ -661,6 +690,7 @@ fn run(cli: Cli) -> ExitCode {
             seed,
             nature,
             format,
+            semantics,
         } => {
             use keen::exec::Nature;
             let nature = match nature.as_str() {
@@ -675,6 +705,7 @@ fn run(cli: Cli) -> ExitCode {
                 seed,
                 nature,
                 format == Format::Json,
+                semantics.get(),
             );
             print_out(&o.stdout);
             print_err(&o.stderr);
@@ -710,6 +741,7 @@ fn run(cli: Cli) -> ExitCode {
             max_states,
             game_timeout,
             out,
+            semantics,
         } => {
             let req = keen::sweep::SweepRequest {
                 pictures,
@@ -723,17 +755,22 @@ fn run(cli: Cli) -> ExitCode {
                 max_states,
                 game_timeout,
                 out,
+                semantics: semantics.get(),
             };
             let o = keen::sweep::sweep_command(&req);
             print_out(&o.stdout);
             print_err(&o.stderr);
             ExitCode::from(o.code)
         }
-        Command::Execute { controller } => {
+        Command::Execute {
+            controller,
+            semantics,
+        } => {
             use keen::exec::ExecuteError;
             let stdin = std::io::stdin();
             match keen::exec::execute_command(
                 &controller,
+                semantics.get(),
                 stdin.lock(),
                 std::io::stdout().lock(),
                 std::io::stderr(),

@@ -73,6 +73,8 @@ pub struct PlanRequest {
     pub runs: usize,
     /// Simulation seed.
     pub sim_seed: u64,
+    /// The DC semantics of every stage.
+    pub semantics: temporal::Semantics,
 }
 
 /// A positive, finite number of seconds, or the default.
@@ -106,6 +108,7 @@ impl PlanRequest {
             sim_seed: self.sim_seed,
             only: self.only,
             controller: self.controller,
+            semantics: self.semantics,
             ..d
         })
     }
@@ -270,7 +273,7 @@ fn native_route(
         None
     };
     let mut text = format!(
-        "native DC: {} (RUL⁻, checked in {ms:.3} ms)\n",
+        "native DC: {} (RUL⁻, {semantics} semantics, checked in {ms:.3} ms)\n",
         if dc { "yes" } else { "NO" }
     );
     if let Some(c) = &conflict {
@@ -385,10 +388,7 @@ pub fn verify_command(req: &VerifyRequest) -> CommandOutput {
         Err(e) => return CommandOutput::input_error(e),
     };
     let report = validate(&domain, &problem, &plan);
-    let semantics = match req.semantics {
-        temporal::Semantics::Standard => "standard",
-        temporal::Semantics::InstantaneousReaction => "instantaneous",
-    };
+    let semantics = req.semantics;
     let mut text = format!("{report}semantics: {semantics}\n");
     let mut stderr = String::new();
     let native = if req.dc != DcRoutes::Game {

@@ -124,3 +124,43 @@ fn explain_dispatchable_and_errors() {
     let out = keen().arg("dc").arg(&broken).output().unwrap();
     assert_eq!(out.status.code(), Some(2));
 }
+
+#[test]
+fn the_semantics_is_named_in_the_report_and_the_dispatchable_form() {
+    // X exactly at C: DC only when the controller may react at the same instant.
+    let net = temp("at-c.txt", "ctg A C [1, 10]\nreq C X [0, 0]\n");
+    let run = |semantics: &str, form: &PathBuf| {
+        let out = keen()
+            .args(["dc", "--format", "json", "--semantics", semantics])
+            .arg("--dispatchable")
+            .arg(form)
+            .arg(&net)
+            .output()
+            .unwrap();
+        let json: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+        (out.status.code(), json)
+    };
+    let (std_form, inst_form) = (
+        net.with_extension("std.json"),
+        net.with_extension("inst.json"),
+    );
+    let (code, json) = run("standard", &std_form);
+    assert_eq!((code, &json["semantics"]), (Some(1), &"standard".into()));
+    assert!(!std_form.exists(), "no form of a network that is not DC");
+    let (code, json) = run("instantaneous", &inst_form);
+    assert_eq!(
+        (code, &json["semantics"]),
+        (Some(0), &"instantaneous".into())
+    );
+    let form: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&inst_form).unwrap()).unwrap();
+    assert_eq!(form["semantics"], "instantaneous");
+    assert_eq!(form["ticks_per_unit"], 1);
+    let out = keen()
+        .args(["dc", "--semantics", "instantaneous"])
+        .arg(&net)
+        .output()
+        .unwrap();
+    let text = String::from_utf8(out.stdout).unwrap();
+    assert!(text.contains("(rul, instantaneous semantics)"), "{text}");
+}

@@ -334,3 +334,77 @@ fn non_dc_plans_only_on_request() {
     let (code, _, stderr) = plan(d, p, &["--allow-non-dc", "--only", "plan"]);
     assert_eq!(code, 0, "{stderr}");
 }
+
+/// The drill/radio instance whose radio must start at the very instant a drilling ends
+/// (`keen::exec::drill_radio_texts`): it has a DC plan only when the controller may react at
+/// the instant of an observation.
+fn at_the_instant() -> (String, String) {
+    let (domain, problem) = keen::exec::drill_radio_texts((0, 0), 1);
+    let (d, p) = (tmp("instant.ddl"), tmp("instant.pdl"));
+    std::fs::write(&d, domain).unwrap();
+    std::fs::write(&p, problem).unwrap();
+    (d.display().to_string(), p.display().to_string())
+}
+
+#[test]
+fn the_semantics_decides_the_plan_and_every_report_names_it() {
+    let (d, p) = at_the_instant();
+    let (code, stdout, stderr) = plan(&d, &p, &[]);
+    assert_eq!(code, 1, "{stdout}{stderr}");
+    assert!(
+        stdout
+            .contains("semantics: standard (the controller reacts strictly after an observation)")
+            && stdout.contains("none is dynamically controllable"),
+        "{stdout}"
+    );
+    let dir = tmp("instant-out");
+    let (code, stdout, stderr) = plan(
+        &d,
+        &p,
+        &[
+            "--semantics",
+            "instantaneous",
+            "--out-dir",
+            dir.to_str().unwrap(),
+        ],
+    );
+    assert_eq!(code, 0, "{stdout}{stderr}");
+    for needle in [
+        "semantics: instantaneous (the controller may react at the instant of an observation)",
+        "dynamically controllable (RUL⁻, instantaneous semantics)",
+        "game DC: winning",
+        "native DC: yes (instantaneous semantics",
+        "1 ticks per unit",
+        "0 violation(s)",
+    ] {
+        assert!(stdout.contains(needle), "{needle}\n{stdout}");
+    }
+    let report = std::fs::read_to_string(dir.join("report.md")).unwrap();
+    assert!(report.contains("semantics: instantaneous"), "{report}");
+    let c = json(&std::fs::read_to_string(dir.join("controller.json")).unwrap());
+    assert_eq!(c["semantics"], "instantaneous");
+    assert_eq!(c["kind"]["type"], "tga_strategy");
+    // JSON: the options, the native record and every simulation batch.
+    for extra in [&[][..], &["--controller", "dispatcher", "--optimal"][..]] {
+        let mut args = vec!["--semantics", "instantaneous", "--format", "json"];
+        args.extend_from_slice(extra);
+        let (code, stdout, stderr) = plan(&d, &p, &args);
+        assert_eq!(code, 0, "{stdout}{stderr}");
+        let v = json(&stdout);
+        assert_eq!(v["options"]["semantics"], "instantaneous");
+        assert_eq!(v["native_dc"]["semantics"], "instantaneous");
+        for batch in ["random", "latest", "adversarial"] {
+            assert_eq!(
+                v["simulation"][batch]["semantics"], "instantaneous",
+                "{batch}"
+            );
+        }
+        assert_eq!(v["simulation"]["violations"], 0);
+        if extra.contains(&"--optimal") {
+            // The game confirms the native time-optimal makespan in this semantics.
+            assert_eq!(v["optimal"]["agrees"], true, "{v:#}");
+            assert_eq!(v["optimal"]["scale"], 1);
+            assert_eq!(v["controller"]["route"], "native, time-optimal");
+        }
+    }
+}

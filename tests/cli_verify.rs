@@ -8,32 +8,9 @@ use std::path::PathBuf;
 /// The drill/radio instance of `keen::exec::drill_radio_plan` with the radio starting at the
 /// very instant a drilling ends: not DC in the standard semantics (the controller reacts
 /// strictly after an observation), DC when reactions may be instantaneous.
-const DOMAIN: &str = "DOMAIN DRILL_RADIO {
-  TEMPORAL_MODULE temporal_module = [0, 200], 200;
-  COMP_TYPE SingletonStateVariable DrillType (Idle(), Drilling()) {
-    VALUE Idle() [1, +INF] MEETS { Drilling(); }
-    VALUE <u> Drilling() [5, 10] MEETS { Idle(); }
-  }
-  COMP_TYPE SingletonStateVariable RadioType (Quiet(), Sending()) {
-    VALUE Quiet() [1, +INF] MEETS { Sending(); }
-    VALUE <u> Sending() [2, 4] MEETS { Quiet(); }
-  }
-  COMPONENT Drill {FLEXIBLE drill(primitive)} : DrillType;
-  COMPONENT Radio {FLEXIBLE radio(primitive)} : RadioType;
-  SYNCHRONIZE Radio.radio {
-    VALUE Sending() {
-      cd0 Drill.drill.Drilling();
-      AFTER [0, 0] cd0;
-    }
-  }
+fn texts() -> (String, String) {
+    keen::exec::drill_radio_texts((0, 0), 1)
 }
-";
-const PROBLEM: &str = "PROBLEM DRILL_RADIO_1 (DOMAIN DRILL_RADIO) {
-  d0 <fact> Drill.drill.Idle() AT [0, 0] [1, +INF] [1, +INF];
-  r0 <fact> Radio.radio.Quiet() AT [0, 0] [1, +INF] [1, +INF];
-  g0 <goal> Radio.radio.Sending() AT [0, +INF] [1, +INF] [1, +INF];
-}
-";
 
 fn keen(args: &[&str]) -> (i32, String, String) {
     let out = support::keen(args);
@@ -56,8 +33,9 @@ fn drill_radio() -> (String, String, String) {
     let dir = fresh_dir();
     std::fs::create_dir_all(&dir).unwrap();
     let (d, p, plan) = (dir.join("d.ddl"), dir.join("p.pdl"), dir.join("plan.json"));
-    std::fs::write(&d, DOMAIN).unwrap();
-    std::fs::write(&p, PROBLEM).unwrap();
+    let (domain, problem) = texts();
+    std::fs::write(&d, domain).unwrap();
+    std::fs::write(&p, problem).unwrap();
     let s = |p: &PathBuf| p.to_str().unwrap().to_string();
     let (code, _, stderr) = keen(&[
         "plan",
@@ -143,6 +121,24 @@ fn semantics_and_single_routes() {
     let (code, stdout, _) = verify(&["--semantics", "instantaneous"]);
     assert_eq!(code, 0, "{stdout}");
     assert!(stdout.contains("native DC: yes") && stdout.contains("game DC: winning"));
+    // The report names the semantics it judged in, in text and JSON.
+    assert!(stdout.contains("semantics: instantaneous\n"), "{stdout}");
+    assert!(
+        stdout.contains("native DC: yes (RUL⁻, instantaneous semantics"),
+        "{stdout}"
+    );
+    let (code, stdout, _) = verify(&["--semantics", "instantaneous", "--format", "json"]);
+    assert_eq!(code, 0, "{stdout}");
+    let v = json(&stdout);
+    assert_eq!(v["semantics"], "instantaneous");
+    assert_eq!(v["dynamically_controllable"], true);
+    let (code, stdout, _) = verify(&[]);
+    assert_eq!(code, 1, "{stdout}");
+    assert!(
+        stdout.contains("semantics: standard\n")
+            && stdout.contains("native DC: NO (RUL⁻, standard semantics"),
+        "{stdout}"
+    );
     let (code, stdout, _) = verify(&["--dc", "native", "--format", "json"]);
     assert_eq!(code, 1);
     let v = json(&stdout);
@@ -179,7 +175,7 @@ fn the_game_of_an_invalid_plan_is_not_run() {
     // A goal the plan does not reach: the plan breaks the problem, not the domain.
     std::fs::write(
         &moved,
-        PROBLEM.replace(
+        texts().1.replace(
             "AT [0, +INF] [1, +INF] [1, +INF];\n}",
             "AT [0, +INF] [1, +INF] [1, +INF];\n  g1 <goal> Radio.radio.Sending() AT [0, +INF] [1, +INF] [1, +INF];\n  g0 BEFORE [0, +INF] g1;\n}",
         ),

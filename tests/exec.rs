@@ -388,7 +388,9 @@ fn synthesize_cli_refuses_a_non_dc_plan_with_the_conflict() {
     assert_eq!(out.status.code(), Some(1));
     let err = String::from_utf8(out.stderr).unwrap();
     assert!(
-        err.contains("not dynamically controllable: conflict cycle of value -"),
+        err.contains(
+            "not dynamically controllable (standard semantics): conflict cycle of value -"
+        ),
         "{err}"
     );
     assert!(!tmp.join("never.json").exists());
@@ -445,7 +447,14 @@ fn strategy_controller_round_trips_through_controller_json() {
     let net = tga::model::Network::compile(&tga::xta::parse(&m.xta, "m.xta").unwrap()).unwrap();
     let q = tga::query::parse_query(&m.query, "m.q").unwrap();
     let game = tga::game::solve(&net, &q, &Default::default()).unwrap();
-    let same = Controller::from_solved_game(plan, &g, &m, &game.strategy().unwrap()).unwrap();
+    let same = Controller::from_solved_game(
+        plan,
+        &g,
+        &m,
+        &game.strategy().unwrap(),
+        planner::temporal::Semantics::Standard,
+    )
+    .unwrap();
     assert_eq!(same.to_json(), text);
     // A strategy whose move is not a move of the model, or a kind without its game.
     let broken = text.replacen("\"take\"", "\"jump\"", 1);
@@ -696,5 +705,104 @@ fn rover_strategy_controllers_never_break_the_plan() {
         for c in [&s, &n] {
             unbroken_runs(c, 5, &format!("{p:?}"));
         }
+    }
+}
+
+/// Both controllers of the drill/radio plan whose radio starts at the very instant a
+/// drilling ends, in the instantaneous semantics (the only one in which it is DC).
+fn at_the_instant() -> [Controller; 2] {
+    use planner::temporal::Semantics;
+    let (d, plan) = tiny((0, 0), 2, true);
+    let s = Semantics::InstantaneousReaction;
+    [
+        Controller::dispatcher(plan.clone(), s).expect("DC with instantaneous reaction"),
+        Controller::strategy(plan, &d, s, &tga::game::SolveOptions::default())
+            .expect("winning game with instantaneous reaction"),
+    ]
+}
+
+#[test]
+fn instantaneous_controllers_react_at_the_instant_and_never_break_the_plan() {
+    use planner::temporal::Semantics;
+    let (d, plan) = tiny((0, 0), 2, true);
+    // Standard: neither controller exists.
+    assert!(matches!(
+        Controller::from_plan(plan.clone()),
+        Err(ControllerError::NotDc(_))
+    ));
+    assert!(matches!(
+        Controller::from_strategy(plan, &d, &tga::game::SolveOptions::default()),
+        Err(ControllerError::NotWinning(tga::game::Verdict::Losing))
+    ));
+    for c in at_the_instant() {
+        assert_eq!(
+            (c.semantics(), c.ticks_per_unit()),
+            (Semantics::InstantaneousReaction, 1)
+        );
+        for r in unbroken_runs(&c, 5, "instantaneous") {
+            assert_eq!(r.semantics, Semantics::InstantaneousReaction);
+        }
+        // Every run is checked against every plan constraint: the same run with one sending
+        // started one tick (a whole unit here) after its drilling ended breaks the plan.
+        let run = keen::exec::run_once(
+            &c,
+            Nature::Random,
+            0,
+            &mut <rand_chacha::ChaCha8Rng as rand::SeedableRng>::seed_from_u64(3),
+        );
+        assert!(run.violations.is_empty(), "{:?}", run.violations);
+        let sending = c
+            .plan()
+            .tokens()
+            .find(|t| t.display_value().starts_with("Sending"))
+            .unwrap();
+        let mut late = run.schedule.clone();
+        let slot = late[sending.start.index()].as_mut().unwrap();
+        *slot += 1;
+        let broken = c.violations_of(&late);
+        assert!(
+            broken.iter().any(|v| v.starts_with("requirement")),
+            "{broken:?}"
+        );
+        // The file says its semantics and loads back as it was; it runs only under it.
+        let again = Controller::from_json(&c.to_json()).unwrap();
+        assert_eq!(again.semantics(), Semantics::InstantaneousReaction);
+        assert!(again
+            .require_semantics(Semantics::InstantaneousReaction)
+            .is_ok());
+        assert!(matches!(
+            again.require_semantics(Semantics::Standard),
+            Err(ControllerError::Semantics {
+                built: Semantics::InstantaneousReaction,
+                asked: Semantics::Standard
+            })
+        ));
+    }
+}
+
+#[test]
+fn a_controller_file_without_semantics_is_standard() {
+    use planner::temporal::Semantics;
+    let c = controller(rover_params(1, 1, 10));
+    let mut v: serde_json::Value = serde_json::from_str(&c.to_json()).unwrap();
+    assert_eq!(v["semantics"], "standard");
+    v.as_object_mut().unwrap().remove("semantics");
+    let old = Controller::from_json(&v.to_string()).unwrap();
+    assert_eq!(old.semantics(), Semantics::Standard);
+    assert_eq!(old.ticks_per_unit(), c.ticks_per_unit());
+}
+
+#[test]
+fn standard_dc_rover_plans_are_dc_and_unbroken_with_instantaneous_reaction_too() {
+    use planner::temporal::Semantics;
+    for p in [
+        rover_params(1, 2, 10),
+        rover_params(2, 1, 20),
+        rover_params(3, 3, 10),
+    ] {
+        let c = Controller::dispatcher(rover_plan(p).unwrap(), Semantics::InstantaneousReaction)
+            .expect("reacting at the instant only helps");
+        assert_eq!(c.ticks_per_unit(), 1);
+        unbroken_runs(&c, 9, &format!("{p:?} instantaneous"));
     }
 }

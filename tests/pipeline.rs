@@ -427,3 +427,82 @@ fn a_zero_makespan_is_optimal_without_a_game_below_it() {
     );
     assert!(r.errors.is_empty());
 }
+
+/// The drill/radio instance whose radio must start at the very instant a drilling ends: a
+/// DC plan exists only when the controller may react at the instant of an observation.
+fn at_the_instant(opts: PipelineOptions) -> PipelineReport {
+    let (d, p) = keen::exec::drill_radio_texts((0, 0), 1);
+    Pipeline::new(opts).run_sources(
+        &SourceFile::new("instant.ddl", d),
+        &SourceFile::new("instant.pdl", p),
+    )
+}
+
+#[test]
+fn every_stage_judges_in_the_pipeline_semantics() {
+    use planner::temporal::Semantics;
+    // Standard: the planner's leaf check finds no DC candidate; asked for any consistent
+    // plan, both routes refuse it.
+    let r = at_the_instant(quick());
+    assert_eq!(r.exit_code(), 1, "{}", render_text(&r));
+    assert_eq!(r.plan.as_ref().unwrap().status, PlanStatus::NoPlan);
+    assert!(render_text(&r).contains("semantics: standard"));
+    let r = at_the_instant(PipelineOptions {
+        allow_non_dc: true,
+        ..quick()
+    });
+    assert_eq!(r.exit_code(), 1, "{}", render_text(&r));
+    assert_eq!(r.plan.as_ref().unwrap().planner_dc, Some(false));
+    let n = r.native_dc.as_ref().unwrap();
+    assert_eq!(
+        (n.dynamically_controllable, n.semantics),
+        (false, Semantics::Standard)
+    );
+    assert_eq!(r.game_dc.as_ref().unwrap().verdict, Verdict::Losing);
+    // Instantaneous: planned, DC by both routes, time-optimal, controlled and simulated in it.
+    let inst = PipelineOptions {
+        semantics: Semantics::InstantaneousReaction,
+        optimal: true,
+        ..quick()
+    };
+    let r = at_the_instant(inst.clone());
+    assert_eq!(r.exit_code(), 0, "{}", render_text(&r));
+    assert_eq!(r.plan.as_ref().unwrap().planner_dc, Some(true));
+    let n = r.native_dc.as_ref().unwrap();
+    assert_eq!(
+        (n.dynamically_controllable, n.semantics),
+        (true, Semantics::InstantaneousReaction)
+    );
+    let g = r.game_dc.as_ref().unwrap();
+    assert_eq!((g.verdict, g.agrees), (Verdict::Winning, Some(true)));
+    let o = r.optimal.as_ref().unwrap();
+    assert_eq!(
+        (o.verdict, o.below, o.agrees, o.scale),
+        (Verdict::Winning, Some(Verdict::Losing), Some(true), 1)
+    );
+    // Idle at least 1, drilling 5 to 10, sending 2 to 4 from the instant the drilling ends.
+    assert_eq!(o.worst_case.unwrap().value, 15);
+    let sim = r.simulation.as_ref().unwrap();
+    assert_eq!(sim.violations, 0, "{sim:?}");
+    assert!(sim.worst_observed <= 15.0, "{sim:?}");
+    for batch in [&sim.random, &sim.latest, &sim.adversarial] {
+        assert_eq!(batch.semantics, Semantics::InstantaneousReaction);
+    }
+    let c = Controller::from_json(r.artifacts.controller_json.as_ref().unwrap()).unwrap();
+    assert_eq!(c.semantics(), Semantics::InstantaneousReaction);
+    assert_eq!(r.to_json()["options"]["semantics"], "instantaneous");
+    assert!(render_markdown(&r).contains("semantics: instantaneous"));
+    // The dispatcher too, built and simulated in the same semantics.
+    let r = at_the_instant(PipelineOptions {
+        controller: ControllerChoice::Dispatcher,
+        optimal: false,
+        ..inst
+    });
+    assert_eq!(r.exit_code(), 0, "{}", render_text(&r));
+    assert_eq!(r.controller.as_ref().unwrap().ticks_per_unit, 1);
+    let c = Controller::from_json(r.artifacts.controller_json.as_ref().unwrap()).unwrap();
+    assert_eq!(
+        c.dispatchable().semantics(),
+        Semantics::InstantaneousReaction
+    );
+}

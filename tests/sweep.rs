@@ -6,6 +6,7 @@ use std::process::Command;
 use std::time::Duration;
 
 use keen::sweep::{sweep, Grid, Status, SweepOptions, CSV_HEADER, FIGURES, OUTPUT_FILES};
+use planner::temporal::Semantics;
 
 /// The small grid of the tests; game solves stop at a state limit (deterministic) long before
 /// their time limit.
@@ -24,6 +25,7 @@ fn small() -> SweepOptions {
         max_states: 2_000,
         game_timeout: Duration::from_secs(60),
         progress: false,
+        semantics: Semantics::Standard,
     }
 }
 
@@ -236,4 +238,78 @@ fn cli_writes_the_files_and_rejects_bad_options() {
         assert_eq!(out.status.code(), Some(2), "{bad:?}");
         assert!(String::from_utf8_lossy(&out.stderr).contains("error"));
     }
+}
+
+#[test]
+fn the_sweep_runs_every_instance_in_its_semantics_and_says_so() {
+    let grid = Grid {
+        pictures: vec![1],
+        windows: vec![1],
+        flex: vec![0, 10],
+    };
+    let run = |semantics| {
+        sweep(&SweepOptions {
+            grid: grid.clone(),
+            semantics,
+            ..small()
+        })
+        .unwrap()
+    };
+    let (standard, instantaneous) = (
+        run(Semantics::Standard),
+        run(Semantics::InstantaneousReaction),
+    );
+    let dir = out_dir("instantaneous");
+    instantaneous.write(&dir).unwrap();
+    let csv = std::fs::read_to_string(dir.join("results.csv")).unwrap();
+    let column = CSV_HEADER.iter().position(|h| *h == "semantics").unwrap();
+    for l in csv.lines().skip(1) {
+        assert_eq!(l.split(',').nth(column), Some("instantaneous"), "{l}");
+    }
+    for f in ["results.md", "report.html"] {
+        let text = std::fs::read_to_string(dir.join(f)).unwrap();
+        assert!(text.contains("instantaneous semantics"), "{f}");
+    }
+    std::fs::remove_dir_all(&dir).unwrap();
+    for (s, i) in standard.rows.iter().zip(&instantaneous.rows) {
+        assert_eq!(
+            (s.semantics, i.semantics),
+            (Semantics::Standard, Semantics::InstantaneousReaction)
+        );
+        assert_eq!(
+            (s.status, i.status),
+            (Status::Controller, Status::Controller),
+            "{}",
+            s.name
+        );
+        assert_eq!(
+            (s.violations, i.violations),
+            (Some(0), Some(0)),
+            "{}",
+            s.name
+        );
+    }
+    // With flexibility the game is another one: no ε-reaction ticks, fewer states.
+    let (s, i) = (&standard.rows[1], &instantaneous.rows[1]);
+    assert_eq!(s.name, "p1-w1-f10");
+    assert!(
+        i.game_states < s.game_states,
+        "{:?} {:?}",
+        i.game_states,
+        s.game_states
+    );
+    // And the controller runs on whole plan units: every reaction is at an instant.
+    for t in &instantaneous.details[1].traces {
+        for tok in &t.tokens {
+            for x in [tok.start, tok.end].into_iter().flatten() {
+                assert_eq!(x.fract(), 0.0, "{t:?}");
+            }
+        }
+    }
+    assert!(standard.details[1]
+        .traces
+        .iter()
+        .flat_map(|t| &t.tokens)
+        .filter_map(|tok| tok.start)
+        .any(|x| x.fract() != 0.0));
 }

@@ -5,20 +5,29 @@
 //! decided, one of two kinds, both answering the [`Executive`]'s two questions (record this
 //! observation; what to do at this instant):
 //! - [`ControllerKind::TgaStrategy`], the paper's controller: a winning strategy of the
-//!   plan's timed game ([`crate::encode::GameNet::from_plan`], standard semantics, solved by
-//!   [`tga::game::solve`]). The executive keeps the concrete game state (locations, integers,
+//!   plan's timed game ([`crate::encode::GameNet::from_plan`] in the controller's semantics,
+//!   solved by [`tga::game::solve`]). The executive keeps the concrete game state (locations, integers,
 //!   one integer per clock, in ticks) up to date with every command and observation and asks
 //!   the strategy "take this move now" or "wait"; a move of a Plan automaton is a command
 //!   (start / end these tokens now). The game's Observer doubles as a monitor: any of its
 //!   edges enabled means a plan constraint is broken.
 //! - [`ControllerKind::StnuDispatcher`]: the real-time dispatcher of [`planner::temporal`]
-//!   over the dispatchable form of the plan's STNU (Morris's algorithm, standard semantics: a
-//!   reaction to an observation comes strictly after it).
+//!   over the dispatchable form of the plan's STNU (Morris's algorithm in the controller's
+//!   semantics).
+//!
+//! # Semantics
+//! Every controller is built for one [`Semantics`] ([`Controller::semantics`], the file's
+//! `semantics`): standard (a reaction to an observation comes strictly after it; the default)
+//! or instantaneous (at the same instant, as in UPPAAL-TIGA's games). The semantics fixes
+//! the tick grid and the observation delays, so a controller runs only under its own:
+//! [`Controller::require_semantics`] refuses the other one (`keen simulate` and `keen
+//! execute` with a `--semantics` that is not the controller's). Whatever the semantics, the
+//! simulator checks every run against every constraint of the plan's own network.
 //!
 //! # Time
 //! The executive counts integer *ticks*: [`Controller::ticks_per_unit`] ticks per plan unit
-//! (`2D + 1`, `D` the longest chain of contingent links, the grid on which the ε of the
-//! standard semantics is exact). Tick 0 is the plan's origin (`Plan::origin`). Observations
+//! (in the standard semantics `2D + 1`, `D` the longest chain of contingent links, the grid
+//! on which the ε of the standard semantics is exact; 1 with instantaneous reaction). Tick 0 is the plan's origin (`Plan::origin`). Observations
 //! of the outside world are given in integer plan units ([`Executive::tick_of`] converts);
 //! a command at tick `T` is executed at plan time `origin + T / k`: fractional plan times
 //! only occur as reactions "just after" an observation.
@@ -27,8 +36,11 @@
 //! ```json
 //! { "format": "keen-controller/1",
 //!   "kind": { "type": "stnu_dispatcher", "form": "dynamic" },
+//!   "semantics": "standard",
 //!   "plan": { ... the plan JSON of `keen plan --out` ... } }
 //! ```
+//! `semantics` is `standard` or `instantaneous` (a file without it is standard: files
+//! written before it existed were).
 //! A strategy controller has `"kind": { "type": "tga_strategy" }` and a `game` member
 //! ([`GameFile`]): `scale` (ticks per plan unit), `model` (the `.xta` text of the game),
 //! `query`, `lanes` (for each Plan automaton its process name, the plan time points its
@@ -76,7 +88,7 @@ pub use executive::{Command, Executive, Observation, ObservationKind, Rejection,
 pub use simulate::{run_once, simulate, Nature, RunOutcome, SimulationReport};
 
 use planner::plan::{Endpoint, Plan, TokenId};
-use planner::temporal::{self, Conflict, Dispatchable, Stnu, TimePointId};
+use planner::temporal::{self, Conflict, Dispatchable, Semantics, Stnu, TimePointId};
 use planner::time::PlanInterval;
 use serde::{Deserialize, Serialize};
 
@@ -114,6 +126,9 @@ pub struct ControllerFile {
     pub format: String,
     /// The controller kind.
     pub kind: ControllerKind,
+    /// The semantics it was built for (absent: standard).
+    #[serde(default)]
+    pub semantics: Semantics,
     /// The plan it executes.
     pub plan: Plan,
     /// The timed game and its winning strategy, for [`ControllerKind::TgaStrategy`].
@@ -149,6 +164,14 @@ pub enum ControllerError {
     /// solver stopped at its limits (`Unknown`).
     #[error("the plan's timed game is {0:?} for the controller")]
     NotWinning(tga::game::Verdict),
+    /// The controller was built for another semantics than the one asked.
+    #[error("the controller was synthesized under the {built} semantics, not the {asked} one asked (--semantics {asked}): it runs only under its own; synthesize it again with --semantics {asked}, or run it with --semantics {built}")]
+    Semantics {
+        /// The controller's semantics.
+        built: Semantics,
+        /// The semantics asked.
+        asked: Semantics,
+    },
 }
 
 /// Who owns a time point: the tokens it starts and ends.
@@ -171,28 +194,46 @@ pub struct Controller {
 }
 
 impl Controller {
-    /// The dispatcher over the dispatchable form of a DC plan; the conflict when not DC.
+    /// The dispatcher over the dispatchable form of a DC plan, standard semantics
+    /// ([`Controller::dispatcher`] in either); the conflict when not DC.
     pub fn from_plan(plan: Plan) -> Result<Self, ControllerError> {
+        Self::dispatcher(plan, Semantics::Standard)
+    }
+
+    /// The dispatcher over the dispatchable form of a plan DC in `semantics`; the conflict
+    /// when not DC.
+    pub fn dispatcher(plan: Plan, semantics: Semantics) -> Result<Self, ControllerError> {
         Self::build(ControllerFile {
             format: FORMAT.into(),
             kind: ControllerKind::StnuDispatcher {
                 form: DispatchForm::Dynamic,
             },
+            semantics,
             plan,
             game: None,
         })
     }
 
-    /// The paper's controller: solves the plan's timed game ([`crate::encode`], standard
-    /// semantics) and keeps its winning strategy. `NotWinning` when the game is lost or the
-    /// solver reaches `opts`' limits.
+    /// [`Controller::strategy`] in the standard semantics.
     pub fn from_strategy(
         plan: Plan,
         domain: &domain_lang::model::Domain,
         opts: &tga::game::SolveOptions,
     ) -> Result<Self, ControllerError> {
-        let g = crate::encode::GameNet::from_plan(&plan, domain, temporal::Semantics::Standard)
-            .map_err(|e| match e {
+        Self::strategy(plan, domain, Semantics::Standard, opts)
+    }
+
+    /// The paper's controller: solves the plan's timed game ([`crate::encode`], in
+    /// `semantics`) and keeps its winning strategy. `NotWinning` when the game is lost or the
+    /// solver reaches `opts`' limits.
+    pub fn strategy(
+        plan: Plan,
+        domain: &domain_lang::model::Domain,
+        semantics: Semantics,
+        opts: &tga::game::SolveOptions,
+    ) -> Result<Self, ControllerError> {
+        let g =
+            crate::encode::GameNet::from_plan(&plan, domain, semantics).map_err(|e| match e {
                 crate::encode::EncodeError::UnboundedContingent(_) => ControllerError::Unbounded,
                 e => ControllerError::Game(e.to_string()),
             })?;
@@ -210,11 +251,11 @@ impl Controller {
         let Some(strategy) = game.strategy() else {
             return Err(ControllerError::NotWinning(game.verdict()));
         };
-        Self::from_solved_game(plan, &g, &model, &strategy)
+        Self::from_solved_game(plan, &g, &model, &strategy, semantics)
     }
 
     /// The strategy controller of a game solved elsewhere: `game` and `model` are
-    /// [`crate::encode::GameNet::from_plan`] of `plan` (standard semantics) and its
+    /// [`crate::encode::GameNet::from_plan`] of `plan` in `semantics` and its
     /// [`crate::encode::GameNet::to_model`], `strategy` the winning strategy of that model's
     /// query. Saves solving again what a caller has solved already.
     pub fn from_solved_game(
@@ -222,6 +263,7 @@ impl Controller {
         game: &crate::encode::GameNet,
         model: &crate::encode::Model,
         strategy: &tga::game::Strategy,
+        semantics: Semantics,
     ) -> Result<Self, ControllerError> {
         let lanes = game
             .lanes
@@ -235,6 +277,7 @@ impl Controller {
         Self::build(ControllerFile {
             format: FORMAT.into(),
             kind: ControllerKind::TgaStrategy,
+            semantics,
             plan,
             game: Some(GameFile {
                 scale: game.scale,
@@ -253,6 +296,7 @@ impl Controller {
             kind: ControllerKind::StnuDispatcher {
                 form: DispatchForm::Naive,
             },
+            semantics: Semantics::Standard,
             plan,
             game: None,
         })
@@ -284,21 +328,21 @@ impl Controller {
         let form = match file.kind {
             ControllerKind::StnuDispatcher {
                 form: DispatchForm::Dynamic,
-            } => temporal::dispatchable(&stnu)
+            } => temporal::dispatchable_with(&stnu, file.semantics)
                 .map_err(|e| ControllerError::Temporal(e.to_string()))?
                 .map_err(|c| ControllerError::NotDc(Box::new(c)))?,
             ControllerKind::StnuDispatcher {
                 form: DispatchForm::Naive,
             }
-            | ControllerKind::TgaStrategy => {
-                Dispatchable::without_check(&stnu, temporal::Semantics::Standard)
-                    .map_err(|e| ControllerError::Temporal(e.to_string()))?
-            }
+            | ControllerKind::TgaStrategy => Dispatchable::without_check(&stnu, file.semantics)
+                .map_err(|e| ControllerError::Temporal(e.to_string()))?,
         };
         let game = match (file.kind, &file.game) {
-            (ControllerKind::TgaStrategy, Some(g)) => {
-                Some(Box::new(strategy::Game::load(&file.plan, g)?))
-            }
+            (ControllerKind::TgaStrategy, Some(g)) => Some(Box::new(strategy::Game::load(
+                &file.plan,
+                g,
+                file.semantics,
+            )?)),
             (ControllerKind::TgaStrategy, None) => {
                 return Err(ControllerError::Game(
                     "a tga_strategy controller needs its `game`".into(),
@@ -347,6 +391,24 @@ impl Controller {
     /// The controller kind.
     pub fn kind(&self) -> ControllerKind {
         self.file.kind
+    }
+
+    /// The semantics it was built for.
+    pub fn semantics(&self) -> Semantics {
+        self.file.semantics
+    }
+
+    /// Refuses to run the controller under a semantics it was not built for (its ticks and
+    /// observation delays are those of its own).
+    pub fn require_semantics(&self, asked: Semantics) -> Result<(), ControllerError> {
+        if asked == self.file.semantics {
+            Ok(())
+        } else {
+            Err(ControllerError::Semantics {
+                built: self.file.semantics,
+                asked,
+            })
+        }
     }
 
     /// Ticks per plan unit.
@@ -499,26 +561,29 @@ fn units_i128(ticks: i128, k: i128) -> String {
     }
 }
 
-/// `keen synthesize`: validate the plan against its domain and problem, check DC natively,
-/// and build the STNU dispatcher. Exit 1 with the conflict when the plan is not DC.
+/// `keen synthesize`: validate the plan against its domain and problem, check DC natively
+/// (standard semantics), and build the STNU dispatcher. Exit 1 with the conflict when the
+/// plan is not DC.
 pub fn synthesize_command(
     domain: &std::path::Path,
     problem: &std::path::Path,
     plan: &std::path::Path,
     out: &std::path::Path,
 ) -> crate::plan_cmd::CommandOutput {
-    synthesize_kind_command(domain, problem, plan, out, None)
+    synthesize_kind_command(domain, problem, plan, out, None, Semantics::Standard)
 }
 
-/// `keen synthesize [--kind strategy]`: like [`synthesize_command`]; with `strategy` options,
-/// solves the plan's timed game within them and writes the strategy controller instead
-/// (exit 1 when the game is lost, 3 when the solver stops at its limits).
+/// `keen synthesize [--kind strategy] [--semantics S]`: like [`synthesize_command`], in
+/// `semantics` (which controller.json records); with `strategy` options, solves the plan's
+/// timed game within them and writes the strategy controller instead (exit 1 when the game
+/// is lost, 3 when the solver stops at its limits).
 pub fn synthesize_kind_command(
     domain: &std::path::Path,
     problem: &std::path::Path,
     plan: &std::path::Path,
     out: &std::path::Path,
     strategy: Option<&tga::game::SolveOptions>,
+    semantics: Semantics,
 ) -> crate::plan_cmd::CommandOutput {
     use crate::exit;
     use crate::plan_cmd::CommandOutput;
@@ -539,8 +604,8 @@ pub fn synthesize_kind_command(
         );
     }
     let built = match strategy {
-        Some(opts) => Controller::from_strategy(plan_v, &d, opts),
-        None => Controller::from_plan(plan_v),
+        Some(opts) => Controller::strategy(plan_v, &d, semantics, opts),
+        None => Controller::dispatcher(plan_v, semantics),
     };
     match built {
         Ok(c) => {
@@ -566,7 +631,10 @@ pub fn synthesize_kind_command(
             };
             CommandOutput {
                 code: exit::OK,
-                stdout: format!("controller: {what} written to {}\n", out.display()),
+                stdout: format!(
+                    "controller: {what}, {semantics} semantics, written to {}\n",
+                    out.display()
+                ),
                 stderr: String::new(),
             }
         }
@@ -576,11 +644,14 @@ pub fn synthesize_kind_command(
             } else {
                 exit::NEGATIVE
             },
-            format!("{}\n", ControllerError::NotWinning(v)),
+            format!(
+                "{} ({semantics} semantics)\n",
+                ControllerError::NotWinning(v)
+            ),
         ),
         Err(ControllerError::NotDc(conflict)) => {
             let mut s = format!(
-                "not dynamically controllable: conflict cycle of value {}\n",
+                "not dynamically controllable ({semantics} semantics): conflict cycle of value {}\n",
                 conflict.value
             );
             for e in &conflict.edges {
@@ -594,7 +665,7 @@ pub fn synthesize_kind_command(
         Err(ControllerError::Unbounded) => fail(
             exit::NEGATIVE,
             format!(
-                "not dynamically controllable: {}\n",
+                "not dynamically controllable ({semantics} semantics): {}\n",
                 ControllerError::Unbounded
             ),
         ),
@@ -628,16 +699,9 @@ pub fn rover_instance(
     }
 }
 
-/// A small plan whose timed game solves in milliseconds (for tests, benches and examples of
-/// the strategy controller): a drill (uncontrollable drilling, 5–10) and a radio sending
-/// `sends` times (uncontrollable, 2–4 each), each sending starting `after = [lo, hi]` after the
-/// end of a drilling. `[0, 0]` asks for a reaction at the very instant of an observation: not
-/// dynamically controllable. The first plan found when `any_plan`, else the first DC one.
-pub fn drill_radio_plan(
-    after: (i64, i64),
-    sends: usize,
-    any_plan: bool,
-) -> Result<(domain_lang::model::Domain, Plan), String> {
+/// The domain and problem texts of [`drill_radio_plan`]'s instance (for tests of the
+/// command line, which read files).
+pub fn drill_radio_texts(after: (i64, i64), sends: usize) -> (String, String) {
     let (lo, hi) = after;
     let domain = format!(
         "DOMAIN DRILL_RADIO {{
@@ -658,7 +722,8 @@ pub fn drill_radio_plan(
       AFTER [{lo}, {hi}] cd0;
     }}
   }}
-}}"
+}}
+"
     );
     let mut problem = String::from(
         "PROBLEM DRILL_RADIO_1 (DOMAIN DRILL_RADIO) {
@@ -674,7 +739,22 @@ pub fn drill_radio_plan(
             problem.push_str(&format!("  g{} BEFORE [0, +INF] g{i};\n", i - 1));
         }
     }
-    problem.push('}');
+    problem.push_str("}\n");
+    (domain, problem)
+}
+
+/// A small plan whose timed game solves in milliseconds (for tests, benches and examples of
+/// the strategy controller): a drill (uncontrollable drilling, 5–10) and a radio sending
+/// `sends` times (uncontrollable, 2–4 each), each sending starting `after = [lo, hi]` after the
+/// end of a drilling ([`drill_radio_texts`]). `[0, 0]` asks for a reaction at the very instant
+/// of an observation: dynamically controllable only with instantaneous reaction. The first
+/// plan found when `any_plan`, else the first DC one in the standard semantics.
+pub fn drill_radio_plan(
+    after: (i64, i64),
+    sends: usize,
+    any_plan: bool,
+) -> Result<(domain_lang::model::Domain, Plan), String> {
+    let (domain, problem) = drill_radio_texts(after, sends);
     let a = domain_lang::lower::analyze(&domain, Some(&problem));
     let (Some(d), Some(p)) = (a.domain, a.problem) else {
         return Err("the drill/radio instance does not analyse".into());

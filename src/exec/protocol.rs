@@ -10,22 +10,29 @@ use super::{simulate, Controller, Executive, Nature, Observation, ObservationKin
 use crate::exit;
 use crate::plan_cmd::CommandOutput;
 use planner::plan::TokenId;
+use planner::temporal::Semantics;
 
-fn load(path: &std::path::Path) -> Result<Controller, String> {
+/// Loads controller.json to run under `semantics`: refused (with the message) when the
+/// controller was built for the other one.
+fn load(path: &std::path::Path, semantics: Semantics) -> Result<Controller, String> {
     let text = std::fs::read_to_string(path)
         .map_err(|e| format!("error: cannot read {}: {e}\n", path.display()))?;
-    Controller::from_json(&text).map_err(|e| format!("error: {}: {e}\n", path.display()))
+    Controller::from_json(&text)
+        .and_then(|c| c.require_semantics(semantics).map(|()| c))
+        .map_err(|e| format!("error: {}: {e}\n", path.display()))
 }
 
-/// `keen simulate`.
+/// `keen simulate --semantics S`: the controller's runs (refused, exit 2, when the
+/// controller was synthesized under another semantics than `semantics`).
 pub fn simulate_command(
     controller: &std::path::Path,
     runs: usize,
     seed: u64,
     nature: Nature,
     json_out: bool,
+    semantics: Semantics,
 ) -> CommandOutput {
-    let c = match load(controller) {
+    let c = match load(controller, semantics) {
         Ok(c) => c,
         Err(e) => {
             return CommandOutput {
@@ -155,7 +162,7 @@ pub fn execute(
     };
     say(
         &mut output,
-        json!({"ready": {"origin": origin, "ticks_per_unit": k, "time_points": controller.len()}}),
+        json!({"ready": {"origin": origin, "ticks_per_unit": k, "time_points": controller.len(), "semantics": controller.semantics()}}),
     )?;
     // Answers with the step at `tick`: commands, then what to wait for.
     let answer = |exec: &mut Executive,
@@ -299,14 +306,16 @@ fn end_of(kind: ObservationKind) -> planner::plan::Endpoint {
     }
 }
 
-/// `keen execute --controller C`: loads the controller and runs [`execute`] on `input`,
+/// `keen execute --controller C --semantics S`: loads the controller (refused when it was
+/// synthesized under another semantics than `semantics`) and runs [`execute`] on `input`,
 /// `output` and `diagnostics` (the binary's stdin, stdout and stderr).
 pub fn execute_command(
     controller: &std::path::Path,
+    semantics: Semantics,
     input: impl BufRead,
     output: impl Write,
     diagnostics: impl Write,
 ) -> Result<u8, ExecuteError> {
-    let c = load(controller).map_err(ExecuteError::Controller)?;
+    let c = load(controller, semantics).map_err(ExecuteError::Controller)?;
     execute(&c, input, output, diagnostics)
 }

@@ -6,7 +6,7 @@ use rand_chacha::ChaCha8Rng;
 use serde::Serialize;
 
 use planner::temporal::play::{play, Executor, Move};
-use planner::temporal::{NatureStrategy, Simulation, TimePointId};
+use planner::temporal::{NatureStrategy, Semantics, Simulation, TimePointId};
 
 use super::{Controller, Executive, Step};
 
@@ -43,6 +43,8 @@ pub struct RunOutcome {
 /// Summary of a batch of runs.
 #[derive(Clone, Debug, Serialize)]
 pub struct SimulationReport {
+    /// The controller's semantics (when it may react to an observation).
+    pub semantics: Semantics,
     /// Nature mode.
     pub nature: Nature,
     /// Number of runs.
@@ -90,6 +92,7 @@ pub fn simulate(c: &Controller, nature: Nature, runs: usize, seed: u64) -> Simul
     let min = durations.iter().copied().fold(f64::INFINITY, f64::min);
     let max = durations.iter().copied().fold(f64::NEG_INFINITY, f64::max);
     SimulationReport {
+        semantics: c.semantics(),
         nature,
         runs,
         seed,
@@ -195,8 +198,8 @@ impl SimulationReport {
     /// The text report.
     pub fn to_text(&self) -> String {
         let mut s = format!(
-            "{} runs, nature {:?}, seed {}: plan duration {:.3} ± {:.3} (min {:.3}, max {:.3}); violations: {}\n",
-            self.runs, self.nature, self.seed, self.mean, self.sd, self.min, self.max, self.violations
+            "{} runs, {} semantics, nature {:?}, seed {}: plan duration {:.3} ± {:.3} (min {:.3}, max {:.3}); violations: {}\n",
+            self.runs, self.semantics, self.nature, self.seed, self.mean, self.sd, self.min, self.max, self.violations
         );
         if let Some(f) = &self.first_failure {
             s.push_str(&format!("first failing run: #{}\n", f.run));

@@ -10,7 +10,7 @@
 use std::collections::HashMap;
 
 use planner::plan::Plan;
-use planner::temporal::TimePointId;
+use planner::temporal::{Semantics, TimePointId};
 use serde::{Deserialize, Serialize};
 use tga::game::StrategyJson;
 use tga::model::{ClockConstraint, ClockId, DiscreteState, Network, ProcessId, Transition};
@@ -92,9 +92,13 @@ fn bad(msg: impl Into<String>) -> ControllerError {
     ControllerError::Game(msg.into())
 }
 
-/// Observation delay of every plan point under the game's ε-reaction rewriting: one tick per
-/// non-rigid contingent link on its chain of activations (the one rule of [`crate::encode`]).
-fn depths(plan: &Plan) -> Result<Vec<i64>, ControllerError> {
+/// Observation delay of every plan point under the game's ε-reaction rewriting in the
+/// standard semantics: one tick per non-rigid contingent link on its chain of activations
+/// (the one rule of [`crate::encode`]). With instantaneous reaction nothing is observed late.
+fn depths(plan: &Plan, semantics: Semantics) -> Result<Vec<i64>, ControllerError> {
+    if semantics == Semantics::InstantaneousReaction {
+        return Ok(vec![0; plan.network.time_points.len()]);
+    }
     let links = plan.network.contingents.iter().map(|c| {
         (
             c.activation.index(),
@@ -178,17 +182,21 @@ fn parse_zone(text: &str, clocks: &[String]) -> Result<Option<Vec<ClockConstrain
 }
 
 impl Game {
-    /// Loads the game part of a controller for `plan`.
-    pub(crate) fn load(plan: &Plan, file: &GameFile) -> Result<Game, ControllerError> {
+    /// Loads the game part of a controller for `plan`, encoded in `semantics`.
+    pub(crate) fn load(
+        plan: &Plan,
+        file: &GameFile,
+        semantics: Semantics,
+    ) -> Result<Game, ControllerError> {
         let sys = tga::xta::parse(&file.model, "controller.json#model")
             .map_err(|e| bad(format!("model: {e}")))?;
         let net = Network::compile(&sys).map_err(|e| bad(format!("model: {e}")))?;
         let n = plan.network.time_points.len();
-        let delay = depths(plan)?;
+        let delay = depths(plan, semantics)?;
         let k = 2 * delay.iter().copied().max().unwrap_or(0) + 1;
         if k != file.scale {
             return Err(bad(format!(
-                "scale {} does not match the plan's contingent depth (expected {k})",
+                "scale {} does not match the plan's contingent depth in the {semantics} semantics (expected {k})",
                 file.scale
             )));
         }

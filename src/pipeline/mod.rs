@@ -12,11 +12,17 @@
 //! | `check` | resolves, lowers and validates the model | a semantic error (exit 2) |
 //! | `plan` | [`planner::search::plan`] under `plan_timeout` / `node_limit` | no plan (1), a limit (3), an unsupported construct (2) |
 //! | `verify` | the independent validator [`planner::validate`] | the plan is rejected (1: a planner bug) |
-//! | `dc_native` | RUL⁻ on the plan's STNU, standard semantics, with the conflict when not DC | — |
+//! | `dc_native` | RUL⁻ on the plan's STNU in [`PipelineOptions::semantics`], with the conflict when not DC | — |
 //! | `dc_game` | the plan as a timed game ([`crate::encode`]) solved by [`tga::game`] under `game_timeout` / `max_states` | the routes *disagree* (1: a bug) |
 //! | `optimal` | with [`PipelineOptions::optimal`] and a DC plan: the time-optimal makespan `D` (native), confirmed by the game (winning at `D`, losing at `D − 1`), and the controller of the plan bounded by `D` | routes disagree (1) |
 //! | `controller` | the game's winning strategy of `dc_game` ([`crate::exec::Controller::from_solved_game`], no second solve) when the game won, else the STNU dispatcher ([`crate::exec::Controller::from_plan`]) | native verdict not DC (1) |
 //! | `simulate` | `runs` seeded runs against random nature, plus latest and adversarial nature | a violation (1: a bug) |
+//!
+//! Every DC judgement (the planner's leaf check, both routes, the time-optimal search), the
+//! controller and its simulations are in one [`Semantics`], [`PipelineOptions::semantics`]:
+//! standard by default, instantaneous reaction on request (UPPAAL-TIGA's games, the paper's
+//! setting). The report names it (`options.semantics` in JSON, a line of its own in text and
+//! Markdown), and controller.json records it.
 //!
 //! The game route may be *undecided* within its limits (today it is on rover plans): the
 //! report then says "game DC: unknown within limits (N states, T s)" and the native verdict
@@ -127,6 +133,8 @@ pub struct PipelineOptions {
     pub only: Option<Only>,
     /// Which controller to synthesize.
     pub controller: ControllerChoice,
+    /// When the controller may react to an observation, in every stage from planning on.
+    pub semantics: Semantics,
 }
 
 /// Which controller the pipeline synthesizes.
@@ -164,6 +172,7 @@ impl Default for PipelineOptions {
             sim_seed: 1,
             only: None,
             controller: ControllerChoice::Auto,
+            semantics: Semantics::Standard,
         }
     }
 }
@@ -385,7 +394,7 @@ pub struct NativeDcRecord {
     pub bounded: bool,
     /// `rul` (RUL⁻).
     pub algorithm: Algorithm,
-    /// `standard`: a reaction comes strictly after the observation.
+    /// The pipeline's semantics ([`PipelineOptions::semantics`]).
     pub semantics: Semantics,
     /// Edges the algorithm derived.
     pub derived_edges: usize,
@@ -426,7 +435,8 @@ pub struct OptimalRecord {
     pub worst_case: Option<TimeBound>,
     /// The same bound exactly, in game ticks (`scale` per plan unit).
     pub worst_case_ticks: Option<TimeBound>,
-    /// Game ticks per plan unit (`2D + 1` in the standard semantics).
+    /// Game ticks per plan unit (`2D + 1` in the standard semantics, 1 with instantaneous
+    /// reaction).
     pub scale: i64,
 }
 
@@ -901,6 +911,7 @@ fn plan_stage(run: &mut Run<'_>, domain: &Domain, problem: &Problem) -> Option<P
         time_limit: run.opts.plan_timeout,
         node_limit: run.opts.node_limit,
         allow_non_dc: run.opts.allow_non_dc,
+        semantics: run.opts.semantics,
         ..search::Options::default()
     };
     let outcome = match search::plan(domain, problem, &opts) {
@@ -974,6 +985,7 @@ fn plan_stage(run: &mut Run<'_>, domain: &Domain, problem: &Problem) -> Option<P
 /// `dc_native`: the verdict, or the exit code when the network cannot be checked.
 fn native_stage(run: &mut Run<'_>, plan: &Plan) -> Result<bool, u8> {
     run.begin(Stage::DcNative);
+    let semantics = run.opts.semantics;
     let stnu = match plan.to_stnu() {
         Ok(s) => s,
         Err(e) => {
@@ -986,16 +998,16 @@ fn native_stage(run: &mut Run<'_>, plan: &Plan) -> Result<bool, u8> {
             dynamically_controllable: false,
             bounded: false,
             algorithm: Algorithm::Rul,
-            semantics: Semantics::Standard,
+            semantics,
             derived_edges: 0,
             conflict: None,
         },
-        Some(net) => match temporal::check_with(net, Algorithm::Rul, Semantics::Standard) {
+        Some(net) => match temporal::check_with(net, Algorithm::Rul, semantics) {
             Ok(v) => NativeDcRecord {
                 dynamically_controllable: v.is_dc(),
                 bounded: true,
                 algorithm: Algorithm::Rul,
-                semantics: Semantics::Standard,
+                semantics,
                 derived_edges: v.derived_edges,
                 conflict: v.conflict,
             },
@@ -1007,7 +1019,7 @@ fn native_stage(run: &mut Run<'_>, plan: &Plan) -> Result<bool, u8> {
     };
     let dc = record.dynamically_controllable;
     let summary = match (&record.conflict, record.bounded) {
-        _ if dc => "dynamically controllable (RUL⁻, standard semantics)".to_string(),
+        _ if dc => format!("dynamically controllable (RUL⁻, {semantics} semantics)"),
         (_, false) => "NOT dynamically controllable: a contingent duration is unbounded".into(),
         (Some(c), _) => format!(
             "NOT dynamically controllable: conflict cycle of value {} over {} link(s)",
@@ -1032,7 +1044,7 @@ fn native_stage(run: &mut Run<'_>, plan: &Plan) -> Result<bool, u8> {
 /// `dc_game` (and `optimal`): false when the routes disagree or the model is rejected (a bug).
 fn game_stage(run: &mut Run<'_>, domain: &Domain, plan: &Plan, native: bool) -> bool {
     run.begin(Stage::DcGame);
-    let encoded = GameNet::from_plan(plan, domain, Semantics::Standard).and_then(|g| {
+    let encoded = GameNet::from_plan(plan, domain, run.opts.semantics).and_then(|g| {
         let m = g.to_model()?;
         Ok((g, m))
     });
@@ -1227,7 +1239,8 @@ fn panic_message(p: &(dyn std::any::Any + Send)) -> String {
 /// dispatcher.
 fn optimal_stage(run: &mut Run<'_>, domain: &Domain, plan: &Plan, scale: i64) {
     run.begin(Stage::Optimal);
-    let best = match crate::vv::optimal_makespan(plan, Semantics::Standard) {
+    let semantics = run.opts.semantics;
+    let best = match crate::vv::optimal_makespan(plan, semantics) {
         Ok(Some(d)) => d,
         Ok(None) => {
             run.end(
@@ -1252,11 +1265,11 @@ fn optimal_stage(run: &mut Run<'_>, domain: &Domain, plan: &Plan, scale: i64) {
     let bounded = crate::vv::with_makespan_deadline(plan, best);
     // A panic of the solver is a bug to report, not the end of the report.
     let games = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
-        let at = Controller::from_strategy(bounded.clone(), domain, &solve);
+        let at = Controller::strategy(bounded.clone(), domain, semantics, &solve);
         // At `D = 0` there is no smaller makespan to refute.
         let below = if run.opts.optimal_cross_check && best > 0 {
             let tighter = crate::vv::with_makespan_deadline(plan, best - 1);
-            crate::vv::validate_plan(&tighter, domain, Semantics::Standard, false, &solve)
+            crate::vv::validate_plan(&tighter, domain, semantics, false, &solve)
                 .map(|r| Some(r.game))
                 .map_err(|e| e.to_string())
         } else {
@@ -1292,7 +1305,7 @@ fn optimal_stage(run: &mut Run<'_>, domain: &Domain, plan: &Plan, scale: i64) {
     };
     let controller = match strategy {
         Some(c) if run.opts.controller == ControllerChoice::Auto => Ok((c, "game, time-optimal")),
-        _ => Controller::from_plan(bounded).map(|c| (c, "native, time-optimal")),
+        _ => Controller::dispatcher(bounded, semantics).map(|c| (c, "native, time-optimal")),
     };
     match controller {
         Ok(c) => run.optimal_controller = Some(c),
@@ -1352,14 +1365,15 @@ fn optimal_stage(run: &mut Run<'_>, domain: &Domain, plan: &Plan, scale: i64) {
 fn controller_stage(run: &mut Run<'_>, plan: Plan) -> Option<Controller> {
     run.begin(Stage::Controller);
     let won = run.won.take();
+    let semantics = run.opts.semantics;
     let built = if let Some(optimal) = run.optimal_controller.take() {
         Ok(optimal)
     } else if let (true, Some((game, model, strategy))) =
         (run.opts.controller == ControllerChoice::Auto, won)
     {
-        Controller::from_solved_game(plan, &game, &model, &strategy).map(|c| (c, "game"))
+        Controller::from_solved_game(plan, &game, &model, &strategy, semantics).map(|c| (c, "game"))
     } else {
-        Controller::from_plan(plan).map(|c| (c, "native"))
+        Controller::dispatcher(plan, semantics).map(|c| (c, "native"))
     };
     match built {
         Ok((c, route)) => {

@@ -4,6 +4,8 @@ use std::fmt::Write;
 
 use tga::game::Verdict;
 
+use planner::temporal::Semantics;
+
 use super::{PipelineReport, Stage, StageStatus};
 use crate::exit;
 
@@ -50,6 +52,19 @@ fn kind_label(k: crate::exec::ControllerKind) -> String {
         .unwrap_or_else(|| format!("{k:?}"))
 }
 
+/// The semantics every DC stage, the controller and the simulations were run in, and what
+/// it means.
+fn semantics_line(r: &PipelineReport) -> String {
+    let s = r.options.semantics;
+    let meaning = match s {
+        Semantics::Standard => "the controller reacts strictly after an observation",
+        Semantics::InstantaneousReaction => {
+            "the controller may react at the instant of an observation"
+        }
+    };
+    format!("semantics: {s} ({meaning})")
+}
+
 /// What the exit code means for this report.
 fn outcome(r: &PipelineReport) -> String {
     let what = match r.exit_code {
@@ -80,12 +95,13 @@ fn verdicts(r: &PipelineReport) -> Vec<String> {
     }
     if let Some(n) = &r.native_dc {
         out.push(format!(
-            "native DC: {} ({})",
+            "native DC: {} ({} semantics, {})",
             if n.dynamically_controllable {
                 "yes"
             } else {
                 "NO"
             },
+            n.semantics,
             time(r.seconds(Stage::DcNative))
         ));
     }
@@ -163,6 +179,7 @@ fn verdicts(r: &PipelineReport) -> Vec<String> {
 pub fn render_text(r: &PipelineReport) -> String {
     let mut s = String::new();
     let _ = writeln!(s, "keen plan: {} / {}", r.domain_file, r.problem_file);
+    let _ = writeln!(s, "{}", semantics_line(r));
     for st in &r.stages {
         let _ = writeln!(
             s,
@@ -219,6 +236,7 @@ pub fn render_markdown(r: &PipelineReport) -> String {
         r.domain_file, r.problem_file
     );
     let _ = writeln!(s, "**{}**\n", outcome(r));
+    let _ = writeln!(s, "{}\n", semantics_line(r));
     let _ = writeln!(s, "| stage | status | time | summary |\n|---|---|---:|---|");
     for st in &r.stages {
         let _ = writeln!(

@@ -39,6 +39,8 @@ mod tables;
 use std::path::{Path, PathBuf};
 use std::time::Duration;
 
+use planner::temporal::Semantics;
+
 pub use grid::{parse_axis, Grid};
 pub use row::{MeanSd, Status, SweepRow};
 pub use run::{
@@ -95,6 +97,8 @@ pub struct SweepOptions {
     pub game_timeout: Duration,
     /// Draw a progress bar on standard error (only when it is a terminal).
     pub progress: bool,
+    /// The DC semantics of every instance (the paper's setting: instantaneous reaction).
+    pub semantics: Semantics,
 }
 
 impl Default for SweepOptions {
@@ -110,6 +114,7 @@ impl Default for SweepOptions {
             max_states: crate::pipeline::PipelineOptions::default().max_states,
             game_timeout: Duration::from_secs(10),
             progress: false,
+            semantics: Semantics::Standard,
         }
     }
 }
@@ -131,6 +136,8 @@ pub struct SweepResult {
     pub seed: u64,
     /// Per-instance timeout, seconds.
     pub timeout_s: f64,
+    /// The DC semantics of every instance.
+    pub semantics: Semantics,
 }
 
 /// The files [`SweepResult::write`] makes, relative to the output directory.
@@ -210,6 +217,8 @@ pub struct SweepRequest {
     pub game_timeout: f64,
     /// Output directory.
     pub out: PathBuf,
+    /// The DC semantics of every instance.
+    pub semantics: Semantics,
 }
 
 impl SweepRequest {
@@ -238,6 +247,7 @@ impl SweepRequest {
             max_states: self.max_states,
             game_timeout: secs("game-timeout", self.game_timeout)?,
             progress: true,
+            semantics: self.semantics,
         })
     }
 }

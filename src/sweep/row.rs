@@ -1,5 +1,6 @@
 //! One row of the sweep: the measures of the paper's Figures 4–8 for one instance.
 
+use planner::temporal::Semantics;
 use serde::Serialize;
 use tga::game::Verdict;
 
@@ -74,6 +75,8 @@ pub struct SweepRow {
     pub flex: u32,
     /// Planning horizon, seconds.
     pub horizon: u32,
+    /// The DC semantics of every stage (the sweep's).
+    pub semantics: Semantics,
     /// How the instance ended.
     pub status: Status,
     /// Why, when the status is not [`Status::Controller`], and which stages hit limits.
@@ -116,7 +119,8 @@ pub struct SweepRow {
 }
 
 impl SweepRow {
-    /// A row with only the instance's identity, status and detail filled in.
+    /// A row with only the instance's identity, status and detail filled in (standard
+    /// semantics until the sweep sets its own).
     pub fn empty(params: RoverParams, status: Status, detail: String) -> Self {
         SweepRow {
             name: params.name(),
@@ -124,6 +128,7 @@ impl SweepRow {
             windows: params.windows,
             flex: params.flex,
             horizon: params.horizon(),
+            semantics: Semantics::Standard,
             status,
             detail,
             plan_tokens: None,

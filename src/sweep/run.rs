@@ -100,7 +100,7 @@ impl InstanceDetail {
         // The pipeline's own controller (STNU dispatcher or game strategy), as it wrote it.
         let c = match &report.artifacts.controller_json {
             Some(json) => Controller::from_json(json),
-            None => Controller::from_plan(p.clone()),
+            None => Controller::dispatcher(p.clone(), report.options.semantics),
         }
         .map_err(|e| format!("controller: {e}"))?;
         let mut rng = ChaCha8Rng::seed_from_u64(sim.random.seed);
@@ -263,6 +263,7 @@ pub fn pipeline_options(opts: &SweepOptions) -> PipelineOptions {
         optimal: false,
         runs: opts.runs,
         sim_seed: opts.seed,
+        semantics: opts.semantics,
         ..PipelineOptions::default()
     }
 }
@@ -381,6 +382,8 @@ fn run_one(
         },
     };
     out.row.total_s = t0.elapsed().as_secs_f64();
+    // Failed rows too: a row says which semantics it was run in, whatever happened.
+    out.row.semantics = opts.semantics;
     progress.finish_instance(&stage);
     out
 }
@@ -421,6 +424,7 @@ pub(crate) fn sweep_with(opts: &SweepOptions, runner: Runner) -> Result<SweepRes
         runs: opts.runs,
         seed: opts.seed,
         timeout_s: opts.timeout.as_secs_f64(),
+        semantics: opts.semantics,
     })
 }
 
@@ -445,6 +449,7 @@ mod tests {
             max_states: 1000,
             game_timeout: Duration::from_millis(100),
             progress: false,
+            semantics: planner::temporal::Semantics::Standard,
         }
     }
 

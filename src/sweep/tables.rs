@@ -9,12 +9,13 @@ use super::row::{MeanSd, Status, SweepRow};
 use super::SweepResult;
 
 /// The columns of `results.csv`, in order.
-pub const CSV_HEADER: [&str; 28] = [
+pub const CSV_HEADER: [&str; 29] = [
     "name",
     "pictures",
     "windows",
     "flex",
     "horizon",
+    "semantics",
     "status",
     "plan_tokens",
     "model_locations",
@@ -79,6 +80,7 @@ pub(crate) fn csv_cells(r: &SweepRow) -> Vec<String> {
         r.windows.to_string(),
         r.flex.to_string(),
         r.horizon.to_string(),
+        r.semantics.name().to_string(),
         r.status.key().to_string(),
         opt(r.plan_tokens),
         opt(m.map(|m| m.locations)),
@@ -301,8 +303,9 @@ pub(crate) fn figure_tables(rows: &[SweepRow]) -> Vec<(usize, String, Table)> {
 pub(crate) fn summary_lines(result: &SweepResult) -> Vec<String> {
     let rows = &result.rows;
     let mut out = vec![format!(
-        "{} instances in {:.1} s wall time ({} jobs, {} runs per controller, seed {}, timeout {} s per instance).",
+        "{} instances, {} semantics, in {:.1} s wall time ({} jobs, {} runs per controller, seed {}, timeout {} s per instance).",
         rows.len(),
+        result.semantics,
         result.wall_s,
         result.jobs,
         result.runs,
