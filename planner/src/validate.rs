@@ -1286,7 +1286,39 @@ impl Checker<'_> {
             let (true, Some(dtl)) = (tl.external, self.tl_of[ti]) else {
                 continue;
             };
+            // Rules may rely on labelled observations: each must be one the problem declares
+            // (the matching is injective, so counts suffice).
+            let declared = self
+                .problem
+                .tokens
+                .iter()
+                .filter(|pt| pt.kind == m::TokenKind::Observation && pt.timeline == dtl)
+                .count();
+            let labelled = tl.tokens.iter().filter(|t| !is_filler(t)).count();
+            if labelled > declared {
+                found.push((
+                    tl.tokens[0].id,
+                    format!(
+                        "external timeline {} has {labelled} labelled tokens but the problem \
+                         declares {declared} observations on it: nature's other tokens are \
+                         fillers (no label), which no rule may rely on",
+                        tl.qualified_name()
+                    ),
+                ));
+            }
             for (k, t) in tl.tokens.iter().enumerate() {
+                if t.role != TokenRole::Observation {
+                    found.push((
+                        t.id,
+                        format!(
+                            "{} on external timeline {} has role {:?}: nature's tokens are \
+                             observations",
+                            t.display_value(),
+                            tl.qualified_name(),
+                            t.role
+                        ),
+                    ));
+                }
                 let is_contingent = |x: TimePointId| {
                     self.plan
                         .network

@@ -26,6 +26,19 @@ fn load(ddl: &str, body: &str) -> (Domain, Problem) {
     (d, p.expect("a problem"))
 }
 
+/// A layout the front end refuses (`keen check` reports it) still reaches the planner from a
+/// problem built otherwise: load a valid one, then move the start window of `label`.
+fn load_moved(ddl: &str, body: &str, label: &str, start: Interval) -> (Domain, Problem) {
+    let (d, mut p) = load(ddl, body);
+    let id = p
+        .tokens
+        .ids()
+        .find(|&t| p.tokens[t].label == label)
+        .unwrap();
+    p.tokens[id].window.start = start;
+    (d, p)
+}
+
 fn found(d: &Domain, p: &Problem) -> Plan {
     match plan(d, p, &Options::default()) {
         Ok(Outcome::Found { plan, .. }) => *plan,
@@ -124,13 +137,16 @@ fn the_gap_between_observations_is_filled_and_windows_are_kept() {
     assert_eq!((toks[3].2, toks[3].3), (true, Interval::finite(60, 70)));
 }
 
-/// Two observations whose windows overlap are an error naming the later one.
+/// Two observations whose windows overlap are an error naming the later one (the front end
+/// refuses them too: E0413 at `keen check`).
 #[test]
 fn overlapping_observations_are_an_error_with_the_observation_named() {
-    let (d, p) = load(
+    let (d, p) = load_moved(
         EXT,
         "v1 <fact> Win.w.Visible() AT [0, 0] [20, 30] [1, +INF];
-         v2 <fact> Win.w.Visible() AT [10, 15] [50, 60] [1, +INF];",
+         v2 <fact> Win.w.Visible() AT [40, 45] [50, 60] [1, +INF];",
+        "v2",
+        Interval::finite(10, 15),
     );
     let (label, after, why) = layout_error(&d, &p);
     assert_eq!((label.as_str(), after.as_deref()), ("v2", Some("v1")));
@@ -138,13 +154,15 @@ fn overlapping_observations_are_an_error_with_the_observation_named() {
 }
 
 /// `Visible` cannot follow `Visible`, and nature's `None` needs at least 1: a gap of nothing
-/// between them cannot be filled.
+/// between them cannot be filled (the front end refuses it too: E0415).
 #[test]
 fn a_gap_no_transition_path_can_fill_is_an_error() {
-    let (d, p) = load(
+    let (d, p) = load_moved(
         EXT,
         "v1 <fact> Win.w.Visible() AT [0, 0] [20, 20] [20, 20];
-         v2 <fact> Win.w.Visible() AT [20, 20] [50, 60] [1, +INF];",
+         v2 <fact> Win.w.Visible() AT [25, 25] [50, 60] [1, +INF];",
+        "v2",
+        Interval::finite(20, 20),
     );
     let (label, after, why) = layout_error(&d, &p);
     assert_eq!((label.as_str(), after.as_deref()), ("v2", Some("v1")));
@@ -195,6 +213,21 @@ fn the_validator_rejects_a_filler_that_narrows_natures_promise() {
         .unwrap();
     link.bounds = Interval::finite(42, 42);
     plan.refresh_windows().unwrap();
+    let r = validate(&d, &p, &plan);
+    assert!(!r.is_valid(), "{r}");
+}
+
+/// The validator on its own: a rule may rely on a labelled observation only when the problem
+/// declares it; a filler given a label is not one.
+#[test]
+fn the_validator_rejects_a_filler_passed_off_as_a_declared_observation() {
+    let (d, p) = load(
+        EXT,
+        "v1 <fact> Win.w.Visible() AT [10, 10] [100, 100] [90, 90];",
+    );
+    let mut plan = found(&d, &p);
+    let tl = plan.timelines.iter_mut().find(|t| t.external).unwrap();
+    tl.tokens[0].label = Some("n0".into());
     let r = validate(&d, &p, &plan);
     assert!(!r.is_valid(), "{r}");
 }
