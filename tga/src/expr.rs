@@ -40,6 +40,8 @@ pub enum BinOp {
     Or,
     /// `a imply b` (queries and guards), same as `!a || b`.
     Imply,
+    /// `a ** b` (integer power, `b >= 0`).
+    Pow,
 }
 
 /// Assignment operators of updates.
@@ -74,6 +76,8 @@ pub enum IncDec {
 pub enum Quantifier {
     Forall,
     Exists,
+    /// `sum (i : T) e`: the sum of `e` over the range.
+    Sum,
 }
 
 /// An expression.
@@ -145,14 +149,15 @@ pub(crate) fn binop_prec(op: BinOp) -> u8 {
         BinOp::Shl | BinOp::Shr => 11,
         BinOp::Add | BinOp::Sub => 12,
         BinOp::Mul | BinOp::Div | BinOp::Mod => 13,
+        BinOp::Pow => 14,
     }
 }
 
-/// Precedence of `?:`; assignments bind weaker (1), unary operators tighter (14).
+/// Precedence of `?:`; assignments bind weaker (1), unary operators tighter (15).
 pub(crate) const PREC_COND: u8 = 3;
 const PREC_ASSIGN: u8 = 1;
-const PREC_UNARY: u8 = 14;
-const PREC_POSTFIX: u8 = 15;
+const PREC_UNARY: u8 = 15;
+const PREC_POSTFIX: u8 = 16;
 
 pub(crate) fn binop_str(op: BinOp) -> &'static str {
     match op {
@@ -175,6 +180,7 @@ pub(crate) fn binop_str(op: BinOp) -> &'static str {
         BinOp::And => "&&",
         BinOp::Or => "||",
         BinOp::Imply => "imply",
+        BinOp::Pow => "**",
     }
 }
 
@@ -306,6 +312,7 @@ impl Expr {
                 let k = match q {
                     Quantifier::Forall => "forall",
                     Quantifier::Exists => "exists",
+                    Quantifier::Sum => "sum",
                 };
                 write!(f, "{k} ({name} : {ty}) ")?;
                 body.fmt_prec(f, PREC_ASSIGN)

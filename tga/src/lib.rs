@@ -54,6 +54,7 @@ pub mod xta;
 pub mod bound;
 pub mod dbm;
 pub mod federation;
+pub mod liveness;
 pub mod reach;
 pub mod symbolic;
 // Timed games (owned by helper "games").

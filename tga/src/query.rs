@@ -22,9 +22,9 @@ use crate::model::{
     CExpr, ClockAtom, ClockBounds, ClockConstraint, DiscreteState, EvalError, ModelError, Network,
     Site,
 };
+use crate::xta::lexer::Tok;
 use crate::xta::parser::Parser;
 use crate::xta::ParseError;
-use std::collections::HashSet;
 use std::fmt;
 
 /// A control objective of UPPAAL-TIGA.
@@ -158,7 +158,7 @@ pub fn parse_query(src: &str, file: &str) -> Result<Query, ParseError> {
 }
 
 fn parse_at(src: &str, file: &str, line: u32, col: u32) -> Result<Query, ParseError> {
-    let mut typedefs = HashSet::new();
+    let mut typedefs = crate::xta::parser::Known::default();
     let mut p = Parser::new(src, file, line, col, &mut typedefs)?;
     let q = p.query()?;
     p.expect_eof()?;
@@ -166,7 +166,42 @@ fn parse_at(src: &str, file: &str, line: u32, col: u32) -> Result<Query, ParseEr
 }
 
 impl Parser<'_> {
+    /// Refusals of the query languages keen does not check.
+    fn refuse_unsupported_query(&self) -> Result<(), ParseError> {
+        let next = |k: usize| self.peek_at(k);
+        let message = match (self.peek(), next(1), next(2)) {
+            (Tok::Ident(w), _, _) if w == "simulate" => {
+                "simulation queries (simulate) are not supported (statistical model checking)"
+            }
+            (Tok::Ident(w), Some(Tok::Punct("[" | "(")), _) if w == "Pr" => {
+                "probability queries (Pr) are not supported (statistical model checking)"
+            }
+            (Tok::Ident(w), Some(Tok::Punct("[")), Some(Tok::Punct("<=" | "<" | "#")))
+                if w == "E" =>
+            {
+                "expectation queries (E[<=…]) are not supported (statistical model checking)"
+            }
+            (Tok::Ident(w), Some(Tok::Punct(":" | "{")), _) if w == "sup" || w == "inf" => {
+                "sup/inf queries are not supported"
+            }
+            (Tok::Ident(w), Some(Tok::Punct(":")), _) if w == "sat" => {
+                "scenario queries (sat:) are not supported (LSC)"
+            }
+            (Tok::Ident(w), _, _)
+                if matches!(w.as_str(), "saveStrategy" | "loadStrategy" | "strategy") =>
+            {
+                "strategy queries (saveStrategy, loadStrategy, strategy) are not supported"
+            }
+            (Tok::Ident(w), Some(Tok::Punct("[")), _) if w == "minE" || w == "maxE" => {
+                "optimisation queries (minE, maxE) are not supported (statistical model checking)"
+            }
+            _ => return Ok(()),
+        };
+        Err(self.unsupported(message))
+    }
+
     fn query(&mut self) -> Result<Query, ParseError> {
+        self.refuse_unsupported_query()?;
         if self.eat_word("control") {
             self.expect_punct(":")?;
             let objective = self.objective()?;
@@ -610,15 +645,16 @@ fn qualify_other(c: &Compiler, net: &Network, e: &Expr) -> Result<Expr, ModelErr
         Expr::Quant(k, n, t, b) => {
             let (lo, hi) = c.int_range(t)?;
             let (op, unit) = match k {
-                Quantifier::Forall => (BinOp::And, true),
-                Quantifier::Exists => (BinOp::Or, false),
+                Quantifier::Forall => (BinOp::And, Expr::Bool(true)),
+                Quantifier::Exists => (BinOp::Or, Expr::Bool(false)),
+                Quantifier::Sum => (BinOp::Add, Expr::Int(0)),
             };
             let mut parts = Vec::new();
             for v in lo..=hi {
                 c.spend()?;
                 parts.push(qualify(c, net, &substitute(b, n, v))?);
             }
-            balanced(parts, Expr::Bool(unit), &|l, r| Expr::bin(op, l, r))
+            balanced(parts, unit, &|l, r| Expr::bin(op, l, r))
         }
     })
 }
@@ -646,6 +682,13 @@ fn node(c: &Compiler, e: &Expr) -> Result<Node, ModelError> {
             match q {
                 Quantifier::Forall => Node::And(parts),
                 Quantifier::Exists => Node::Or(parts),
+                // Sums are expanded by `qualify`, so none is left here.
+                Quantifier::Sum => {
+                    return Err(ModelError::Invalid {
+                        context: "query".into(),
+                        message: format!("`sum` over clocks in `{e}`"),
+                    })
+                }
             }
         }
         _ if contains_deadlock(e) => {

@@ -13,6 +13,7 @@
 
 use crate::dbm::Dbm;
 use crate::expr::{Expr, UnOp};
+use crate::liveness::Liveness;
 use crate::model::{DiscreteState, ModelError, Network, Transition};
 use crate::query::{Formula, Query};
 use crate::symbolic::{
@@ -162,7 +163,8 @@ impl Store {
     }
 }
 
-/// Checks `E<> φ` or `A[] φ`. Other queries are rejected with [`ReachError::Unsupported`].
+/// Checks `E<> φ`, `A[] φ`, and the liveness queries `A<> φ`, `E[] φ`, `φ --> ψ` (see
+/// [`crate::liveness`]); `control:` queries are rejected with [`ReachError::Unsupported`].
 pub fn check(
     net: &Network,
     query: &Query,
@@ -181,10 +183,21 @@ pub fn check(
         Query::Control { .. } => Err(ReachError::Unsupported(format!(
             "`{query}`: timed games (`control:`) are not supported yet"
         ))),
-        _ => Err(ReachError::Unsupported(format!(
-            "`{query}`: only `E<>` and `A[]` are supported"
-        ))),
+        Query::Inevitable(phi) => live(net, Liveness::Inevitable(phi), opts),
+        Query::Potentially(phi) => live(net, Liveness::Potentially(phi), opts),
+        Query::LeadsTo(phi, psi) => live(net, Liveness::LeadsTo(phi, psi), opts),
     }
+}
+
+fn live(net: &Network, q: Liveness<'_>, opts: &ReachOptions) -> Result<ReachOutcome, ReachError> {
+    let out = crate::liveness::check(net, q, opts)?;
+    Ok(ReachOutcome {
+        verdict: out.verdict,
+        stats: out.stats,
+        extrapolation: out.extrapolation,
+        trace: None,
+        concrete: None,
+    })
 }
 
 /// Searches for a reachable state with a valuation satisfying `target`. With `invert`, the
@@ -421,14 +434,20 @@ pub fn load(req: &SolveRequest) -> Result<(Network, Vec<crate::query::QueryItem>
         .and_then(|e| e.to_str())
         .unwrap_or("")
         .to_ascii_lowercase();
-    let (system, mut queries) = match ext.as_str() {
-        "xta" => (crate::xta::parse(&src, &path)?, Vec::new()),
+    let (system, mut queries, query_errors) = match ext.as_str() {
+        "xta" => (crate::xta::parse(&src, &path)?, Vec::new(), Vec::new()),
         "xml" => {
             let m = crate::xml::parse(&src, &path)?;
-            (m.system, m.queries)
+            (m.system, m.queries, m.query_errors)
         }
         _ => return Err(SolveError::Format(path)),
     };
+    // The embedded queries matter only when the user gives none.
+    if req.query_file.is_none() && req.query.is_none() {
+        if let Some(e) = query_errors.into_iter().next() {
+            return Err(SolveError::Parse(e));
+        }
+    }
     if let Some(q) = &req.query_file {
         queries = crate::query::parse(&read(q)?, &q.display().to_string())?;
     }

@@ -6,7 +6,8 @@
 //! `controllable="false"` (UPPAAL-TIGA).
 //!
 //! Labels are parsed with the `.xta` grammar; errors point at file:line:col of the label text
-//! (columns after an entity reference such as `&lt;` count the entity as one character).
+//! as written (an entity reference such as `&lt;` counts its four characters). Location ids
+//! are unique in the whole document, as UPPAAL requires.
 //!
 //! ```
 //! let sys = tga::xta::parse("clock x; process P() { state a { x <= 2 }, b; init a; trans a -u-> b { guard x >= 1; }; } system P;", "m").unwrap();
@@ -17,12 +18,12 @@
 
 use crate::model::{comma_list, EdgeDecl, LocationDecl, LocationKind, System, Template};
 use crate::query::{self, QueryItem};
-use crate::xta::parser::Parser;
+use crate::xta::parser::{Known, Parser};
 use crate::xta::{print_system_part, ParseError};
 use quick_xml::escape::escape;
 use quick_xml::events::{BytesStart, Event};
 use quick_xml::Reader;
-use std::collections::{HashMap, HashSet};
+use std::collections::HashMap;
 use std::fmt::Write;
 
 /// A model read from `.xml`: the system and the embedded queries.
@@ -30,6 +31,10 @@ use std::fmt::Write;
 pub struct XmlModel {
     pub system: System,
     pub queries: Vec<QueryItem>,
+    /// Embedded queries that could not be read (unsupported kinds such as `simulate`, or
+    /// syntax errors): they do not stop the model from loading, so a query given by the user
+    /// can still be checked; without one, `keen solve` reports the first.
+    pub query_errors: Vec<ParseError>,
 }
 
 /// Elements nested deeper than this are rejected (hostile input).
@@ -44,6 +49,10 @@ struct Node {
     text: String,
     text_pos: (u32, u32),
     pos: (u32, u32),
+    /// Entity references of the text, as (line, column in the decoded text, characters the
+    /// reference has beyond the one it decodes to): errors in the decoded text are moved back
+    /// to the columns of the file as written.
+    shifts: Vec<(u32, u32, u32)>,
 }
 
 impl Node {
@@ -149,6 +158,7 @@ fn read_tree(src: &str, file: &str) -> Result<Node, ParseError> {
                 if top.text.is_empty() {
                     top.text_pos = here;
                 }
+                entity_shifts(&String::from_utf8_lossy(&t), here, &mut top.shifts);
                 top.text.push_str(&s);
             }
             Event::CData(t) => {
@@ -180,37 +190,93 @@ fn read_tree(src: &str, file: &str) -> Result<Node, ParseError> {
         .ok_or_else(|| err(file, (1, 1), "an `<nta>` element", "none"))
 }
 
-fn parser<'t>(
+/// Records the entity references of `raw` (text as written, starting at `start`).
+fn entity_shifts(raw: &str, start: (u32, u32), out: &mut Vec<(u32, u32, u32)>) {
+    let chars: Vec<char> = raw.chars().collect();
+    let (mut line, mut col) = start;
+    let mut k = 0;
+    while k < chars.len() {
+        if chars[k] == '&' {
+            if let Some(len) = chars[k..].iter().take(12).position(|&c| c == ';') {
+                out.push((line, col, len as u32));
+                col += 1;
+                k += len + 1;
+                continue;
+            }
+        }
+        if chars[k] == '\n' {
+            line += 1;
+            col = 1;
+        } else {
+            col += 1;
+        }
+        k += 1;
+    }
+}
+
+/// Moves an error's column from the decoded text of `n` to the file as written.
+fn as_written(n: &Node, mut e: ParseError) -> ParseError {
+    let extra: u32 = n
+        .shifts
+        .iter()
+        .filter(|(l, c, _)| *l == e.line && *c < e.col)
+        .map(|s| s.2)
+        .sum();
+    e.col += extra;
+    e
+}
+
+/// Parses the text of `n` with `f`, errors placed in the file as written.
+fn parse_node<T>(
     n: &Node,
     file: &str,
-    typedefs: &'t mut HashSet<String>,
-) -> Result<Parser<'t>, ParseError> {
-    Parser::new(
-        &n.text,
-        file,
-        n.text_pos.0.max(1),
-        n.text_pos.1.max(1),
-        typedefs,
-    )
+    typedefs: &mut Known,
+    f: impl FnOnce(&mut Parser<'_>) -> Result<T, ParseError>,
+) -> Result<T, ParseError> {
+    let run = || {
+        let mut p = Parser::new(
+            &n.text,
+            file,
+            n.text_pos.0.max(1),
+            n.text_pos.1.max(1),
+            typedefs,
+        )?;
+        f(&mut p)
+    };
+    run().map_err(|e| as_written(n, e))
+}
+
+/// Parses a whole label with `f`.
+fn label<T>(
+    n: &Node,
+    file: &str,
+    typedefs: &mut Known,
+    f: impl FnOnce(&mut Parser<'_>) -> Result<T, ParseError>,
+) -> Result<T, ParseError> {
+    parse_node(n, file, typedefs, |p| {
+        let v = f(p)?;
+        p.expect_eof()?;
+        Ok(v)
+    })
 }
 
 /// Reads a UPPAAL `.xml` model; `file` names it in errors.
 pub fn parse(src: &str, file: &str) -> Result<XmlModel, ParseError> {
     let nta = read_tree(src, file)?;
     let mut sys = System::default();
-    let mut typedefs = HashSet::new();
+    let mut typedefs = Known::default();
     let mut queries = Vec::new();
+    let mut query_errors = Vec::new();
     let mut seen_system = false;
     for c in &nta.children {
         match c.name.as_str() {
             "declaration" => {
-                let mut p = parser(c, file, &mut typedefs)?;
-                sys.declarations.extend(p.decls_to_eof()?);
+                sys.declarations
+                    .extend(parse_node(c, file, &mut typedefs, |p| p.decls_to_eof())?);
             }
             "template" => sys.templates.push(template(c, file, &mut typedefs)?),
             "system" => {
-                let mut p = parser(c, file, &mut typedefs)?;
-                p.system_part(&mut sys, false)?;
+                parse_node(c, file, &mut typedefs, |p| p.system_part(&mut sys, false))?;
                 seen_system = true;
             }
             "queries" => {
@@ -221,14 +287,21 @@ pub fn parse(src: &str, file: &str) -> Result<XmlModel, ParseError> {
                     if f.text.trim().is_empty() {
                         continue;
                     }
-                    let mut items = query::parse(&f.text, file).map_err(|mut e| {
+                    let parsed = query::parse(&f.text, file).map_err(|mut e| {
                         // Relocate to the formula's position in the file.
                         if e.line == 1 {
                             e.col += f.text_pos.1.saturating_sub(1);
                         }
                         e.line += f.text_pos.0.saturating_sub(1);
-                        e
-                    })?;
+                        as_written(f, e)
+                    });
+                    let mut items = match parsed {
+                        Ok(items) => items,
+                        Err(e) => {
+                            query_errors.push(e);
+                            continue;
+                        }
+                    };
                     let comment = q
                         .child("comment")
                         .map(|c| c.text.trim().to_string())
@@ -242,6 +315,14 @@ pub fn parse(src: &str, file: &str) -> Result<XmlModel, ParseError> {
                     queries.extend(items);
                 }
             }
+            "lsc" => {
+                return Err(ParseError::unsupported(
+                    file,
+                    c.pos.0,
+                    c.pos.1,
+                    "live sequence charts (LSC) are not supported",
+                ))
+            }
             _ => {}
         }
     }
@@ -251,21 +332,22 @@ pub fn parse(src: &str, file: &str) -> Result<XmlModel, ParseError> {
     Ok(XmlModel {
         system: sys,
         queries,
+        query_errors,
     })
 }
 
-fn template(t: &Node, file: &str, typedefs: &mut HashSet<String>) -> Result<Template, ParseError> {
+fn template(t: &Node, file: &str, typedefs: &mut Known) -> Result<Template, ParseError> {
     let name = t
         .child("name")
         .map(|n| n.text.trim().to_string())
         .filter(|n| !n.is_empty())
         .ok_or_else(|| err(file, t.pos, "a template `<name>`", "none"))?;
     let params = match t.child("parameter") {
-        Some(p) => parser(p, file, typedefs)?.params(None)?,
+        Some(p) => parse_node(p, file, typedefs, |p| p.params(None))?,
         None => Vec::new(),
     };
     let declarations = match t.child("declaration") {
-        Some(d) => parser(d, file, typedefs)?.decls_to_eof()?,
+        Some(d) => parse_node(d, file, typedefs, |p| p.decls_to_eof())?,
         None => Vec::new(),
     };
     let mut ids: HashMap<String, String> = HashMap::new();
@@ -283,12 +365,11 @@ fn template(t: &Node, file: &str, typedefs: &mut HashSet<String>) -> Result<Temp
         for lab in l.children.iter().filter(|c| c.name == "label") {
             match lab.attr("kind") {
                 Some("invariant") if !lab.text.trim().is_empty() => {
-                    let mut p = parser(lab, file, typedefs)?;
-                    let e = p.expr()?;
-                    p.expect_eof()?;
-                    invariant = Some(e);
+                    invariant = Some(label(lab, file, typedefs, |p| p.pure(Parser::expr))?);
                 }
-                Some("invariant") | Some("comments") => {}
+                // Exponential rates weigh delays in stochastic simulation only; the symbolic
+                // semantics has no use for them.
+                Some("invariant") | Some("comments") | Some("exponentialrate") => {}
                 other => {
                     return Err(err(
                         file,
@@ -316,11 +397,11 @@ fn template(t: &Node, file: &str, typedefs: &mut HashSet<String>) -> Result<Temp
         });
     }
     if let Some(b) = t.child("branchpoint") {
-        return Err(err(
+        return Err(ParseError::unsupported(
             file,
-            b.pos,
-            "locations (branchpoints are not supported)",
-            "a branchpoint",
+            b.pos.0,
+            b.pos.1,
+            "branchpoints are not supported (probabilistic branches, statistical model checking)",
         ));
     }
     let init_node = t
@@ -370,13 +451,24 @@ fn template(t: &Node, file: &str, typedefs: &mut HashSet<String>) -> Result<Temp
             if lab.text.trim().is_empty() {
                 continue;
             }
-            let mut p = parser(lab, file, typedefs)?;
             match lab.attr("kind") {
-                Some("select") => e.select = p.selects()?,
-                Some("guard") => e.guard = Some(p.expr()?),
-                Some("synchronisation") => e.sync = Some(p.sync()?),
-                Some("assignment") => e.updates = p.updates()?,
-                Some("comments") => continue,
+                Some("select") => e.select = label(lab, file, typedefs, |p| p.selects())?,
+                Some("guard") => {
+                    e.guard = Some(label(lab, file, typedefs, |p| p.pure(Parser::expr))?)
+                }
+                Some("synchronisation") => {
+                    e.sync = Some(label(lab, file, typedefs, |p| p.pure(Parser::sync))?)
+                }
+                Some("assignment") => e.updates = label(lab, file, typedefs, |p| p.updates())?,
+                Some("comments") | Some("testcode") => continue,
+                Some("probability") => {
+                    return Err(ParseError::unsupported(
+                        file,
+                        lab.pos.0,
+                        lab.pos.1,
+                        "probabilistic branches are not supported (statistical model checking)",
+                    ))
+                }
                 other => {
                     return Err(err(
                         file,
@@ -386,7 +478,6 @@ fn template(t: &Node, file: &str, typedefs: &mut HashSet<String>) -> Result<Temp
                     ))
                 }
             }
-            p.expect_eof()?;
         }
         edges.push(e);
     }
@@ -412,6 +503,7 @@ pub fn print(sys: &System, queries: &[QueryItem]) -> String {
         "\t<declaration>{}</declaration>",
         escape(decls.as_str())
     );
+    let mut next_id = 0usize;
     for t in &sys.templates {
         out.push_str("\t<template>\n");
         let _ = writeln!(out, "\t\t<name>{}</name>", escape(t.name.as_str()));
@@ -426,14 +518,22 @@ pub fn print(sys: &System, queries: &[QueryItem]) -> String {
             let d: String = t.declarations.iter().map(|d| format!("{d}\n")).collect();
             let _ = writeln!(out, "\t\t<declaration>{}</declaration>", escape(d.as_str()));
         }
+        // UPPAAL's format wants ids unique in the whole document: number on across templates.
+        let first = next_id;
+        next_id += t.locations.len();
         let id = |name: &str| {
             t.locations
                 .iter()
                 .position(|l| l.name == name)
-                .map_or_else(|| format!("missing_{name}"), |k| format!("id{k}"))
+                .map_or_else(|| format!("missing_{name}"), |k| format!("id{}", first + k))
         };
         for (k, l) in t.locations.iter().enumerate() {
-            let _ = writeln!(out, "\t\t<location id=\"id{k}\" x=\"{}\" y=\"0\">", 150 * k);
+            let _ = writeln!(
+                out,
+                "\t\t<location id=\"id{}\" x=\"{}\" y=\"0\">",
+                first + k,
+                150 * k
+            );
             let _ = writeln!(
                 out,
                 "\t\t\t<name x=\"{}\" y=\"-30\">{}</name>",

@@ -402,8 +402,12 @@ fn limits_give_unknown() {
 #[test]
 fn unsupported_queries_are_rejected() {
     let m = net(CHAIN);
-    for q in ["control: A<> P.C", "A<> P.C"] {
+    // Liveness is checked for formulas over locations and variables; clock constraints in
+    // them are refused by name.
+    for q in ["control: A<> P.C", "A<> P.C && x > 1", "P.A --> x >= 2"] {
         let err = check(&m, &query(q), &ReachOptions::default()).unwrap_err();
         assert!(err.to_string().contains("not supported"), "{err}");
     }
+    let out = check(&m, &query("A<> P.C"), &ReachOptions::default()).unwrap();
+    assert_eq!(out.verdict, Verdict::Satisfied);
 }

@@ -172,7 +172,7 @@ fn syntax_errors_carry_file_line_column() {
             "an expression",
         ),
         ("process P() { state a; }\nsystem P;", 1, 24, "`init`"),
-        ("int f() { return 1; }", 1, 6, "functions are not supported"),
+        ("int f() { return 1 }", 1, 20, "`;`"),
         ("int x;", 1, 7, "`system`"),
         ("system P Q;", 1, 10, "`,`"),
         ("int x = 99999999999999999999;", 1, 9, "64 bits"),

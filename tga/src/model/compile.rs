@@ -1,9 +1,10 @@
 //! Instantiation and name resolution: [`System`] → [`Network`].
 
-use super::eval::{CExpr, EvalErrorKind};
+use super::eval::{ArrayPlace, CArg, CExpr, CFunction, CStmt, EvalErrorKind, ParamSlot};
 use super::network::*;
-use super::{BaseType, Decl, EdgeDecl, Init, System, Template, Type};
+use super::{BaseType, Decl, EdgeDecl, Function, Init, Stmt, System, Template, Type};
 use crate::expr::{AssignOp, BinOp, Expr, IncDec, Quantifier, UnOp};
+use std::cell::Cell;
 use std::collections::HashMap;
 use std::sync::Arc;
 
@@ -47,6 +48,28 @@ pub(crate) enum Entity {
     Type(Type),
     /// A location of a process (queries address them as `P.loc`).
     Location(ProcessId, LocationId),
+    Function(Arc<CFunction>),
+    /// A local variable or by-value parameter of the function being compiled (frame slot).
+    Local {
+        slot: u32,
+    },
+    LocalArray {
+        base: u32,
+        dims: Arc<[u32]>,
+    },
+    /// A scalar parameter by reference of the function being compiled.
+    RefParam(u32),
+    RefArrayParam {
+        k: u32,
+        dims: Arc<[u32]>,
+    },
+}
+
+/// The frame of the function being compiled.
+#[derive(Default)]
+struct Frame {
+    slots: Vec<(i64, i64)>,
+    refs: u32,
 }
 
 /// A resolved scalar type.
@@ -62,6 +85,11 @@ type Scope = Vec<(String, Entity)>;
 pub(crate) struct Compiler {
     /// Quantifier instances left to expand (nested quantifiers multiply).
     budget: std::cell::Cell<usize>,
+    /// Whether assignments may occur in the expression being compiled (updates and function
+    /// bodies), and whether one assigned something outside the current function's frame.
+    effects: Cell<bool>,
+    wrote_outside: Cell<bool>,
+    frame: Option<Frame>,
     net: Network,
     scopes: Vec<Scope>,
     context: String,
@@ -79,6 +107,9 @@ impl Network {
     pub fn compile(sys: &System) -> Result<Network, ModelError> {
         let mut c = Compiler {
             budget: std::cell::Cell::new(MAX_QUANTIFIER_INSTANCES),
+            effects: Cell::new(false),
+            wrote_outside: Cell::new(false),
+            frame: None,
             net: Network {
                 clocks: vec!["0".to_string()],
                 ..Network::empty()
@@ -168,6 +199,23 @@ impl Compiler {
                 hi: 1,
                 is_const: ty.is_const,
             },
+            BaseType::Scalar(n) => {
+                let n = self.const_eval(n)?;
+                if n <= 0 || n > i64::from(i32::MAX) {
+                    return Err(invalid(&self.context, format!("invalid scalar size {n}")));
+                }
+                RType::Int {
+                    lo: 0,
+                    hi: n - 1,
+                    is_const: ty.is_const,
+                }
+            }
+            BaseType::Struct(_) => {
+                return Err(invalid(
+                    &self.context,
+                    format!("`{ty}`: struct types are not supported"),
+                ))
+            }
             BaseType::Clock => RType::Clock,
             BaseType::Chan => RType::Chan {
                 kind: if ty.broadcast {
@@ -284,13 +332,25 @@ impl Compiler {
 
     /// Declares `d`; `prefix` qualifies process-local names (`P1.`).
     fn declare(&mut self, d: &Decl, prefix: &str) -> Result<(), ModelError> {
+        if self.frame.is_some() {
+            return self.declare_local(d);
+        }
         match d {
+            Decl::Function(f) => {
+                let saved =
+                    std::mem::replace(&mut self.context, format!("{}function {}", prefix, f.name));
+                let r = self.function(f);
+                self.context = saved;
+                let cf = r?;
+                self.bind(&f.name, Entity::Function(Arc::new(cf)))
+            }
             Decl::Typedef { ty, name } => {
                 // Resolve now so ranges refer to the constants visible here.
                 let rt = self.resolve_type(ty)?;
                 let resolved = match rt {
                     RType::Int { lo, hi, .. } => Type {
                         is_const: ty.is_const,
+                        meta: ty.meta,
                         urgent: false,
                         broadcast: false,
                         base: BaseType::Int(Some((Expr::Int(lo), Expr::Int(hi)))),
@@ -385,6 +445,405 @@ impl Compiler {
                 self.bind(name, entity)
             }
         }
+    }
+
+    /// Inside a function body: typedefs only (variables are statements, see [`Self::stmts`]).
+    fn declare_local(&mut self, d: &Decl) -> Result<(), ModelError> {
+        match d {
+            Decl::Typedef { ty, name } => {
+                self.resolve_type(ty)?;
+                self.bind(name, Entity::Type(ty.clone()))
+            }
+            Decl::Function(f) => Err(invalid(
+                &self.context,
+                format!("function `{}` declared inside a function", f.name),
+            )),
+            Decl::Var { name, .. } => Err(invalid(
+                &self.context,
+                format!("`{name}` declared outside a statement"),
+            )),
+        }
+    }
+
+    fn int_range_of(&self, ty: &Type, what: &str) -> Result<(i64, i64), ModelError> {
+        match self.resolve_type(ty)? {
+            RType::Int { lo, hi, .. } => Ok((lo, hi)),
+            _ => Err(invalid(
+                &self.context,
+                format!("{what} of type `{ty}`: functions support integers and booleans only"),
+            )),
+        }
+    }
+
+    /// Allocates `n` frame slots of range `[lo, hi]`; returns the first.
+    fn alloc(&mut self, n: usize, lo: i64, hi: i64) -> Result<u32, ModelError> {
+        let frame = self.frame.as_mut().expect("inside a function");
+        if frame.slots.len() + n > MAX_INSTANCES {
+            return Err(invalid(&self.context, "function frame too large"));
+        }
+        let first = frame.slots.len() as u32;
+        frame.slots.extend(std::iter::repeat_n((lo, hi), n));
+        Ok(first)
+    }
+
+    /// Compiles a function of the declarations.
+    fn function(&mut self, f: &Function) -> Result<CFunction, ModelError> {
+        let ret = match &f.ret {
+            None => None,
+            Some(t) => Some(self.int_range_of(t, "a return value")?),
+        };
+        self.frame = Some(Frame::default());
+        self.scopes.push(Vec::new());
+        let saved_effects = self.effects.replace(true);
+        let saved_wrote = self.wrote_outside.replace(false);
+        let r = self.function_body(f, ret.is_some());
+        self.effects.set(saved_effects);
+        let impure = self.wrote_outside.replace(saved_wrote);
+        self.scopes.pop();
+        let frame = self.frame.take().unwrap_or_default();
+        let (params, body) = r?;
+        Ok(CFunction {
+            name: f.name.clone(),
+            params,
+            slots: frame.slots,
+            refs: frame.refs,
+            ret,
+            body,
+            impure,
+        })
+    }
+
+    fn function_body(
+        &mut self,
+        f: &Function,
+        returns: bool,
+    ) -> Result<(Vec<ParamSlot>, Vec<CStmt>), ModelError> {
+        let mut params = Vec::with_capacity(f.params.len());
+        for p in &f.params {
+            let (lo, hi) = self.int_range_of(&p.ty, &format!("parameter `{}`", p.name))?;
+            let dims = self.dims(&p.dims)?;
+            let len: usize = dims.iter().map(|d| *d as usize).product();
+            let array = !dims.is_empty();
+            let (slot, entity) = if p.by_ref {
+                let frame = self.frame.as_mut().expect("inside a function");
+                let k = frame.refs;
+                frame.refs += 1;
+                let e = if array {
+                    Entity::RefArrayParam { k, dims }
+                } else {
+                    Entity::RefParam(k)
+                };
+                (
+                    ParamSlot::Ref {
+                        k,
+                        array: array.then_some(len as u32),
+                    },
+                    e,
+                )
+            } else {
+                let slot = self.alloc(len, lo, hi)?;
+                let e = if array {
+                    Entity::LocalArray { base: slot, dims }
+                } else {
+                    Entity::Local { slot }
+                };
+                (
+                    ParamSlot::Value {
+                        slot,
+                        len: len as u32,
+                        array,
+                    },
+                    e,
+                )
+            };
+            self.bind(&p.name, entity)?;
+            params.push(slot);
+        }
+        let body = self.stmts(&f.body, returns, 0)?;
+        Ok((params, body))
+    }
+
+    /// Compiles a block of statements in its own scope; `loops` counts the enclosing loops.
+    fn stmts(
+        &mut self,
+        body: &[Stmt],
+        returns: bool,
+        loops: u32,
+    ) -> Result<Vec<CStmt>, ModelError> {
+        self.scopes.push(Vec::new());
+        let mut out = Vec::new();
+        let r = body
+            .iter()
+            .try_for_each(|s| self.stmt(s, returns, loops, &mut out));
+        self.scopes.pop();
+        r.map(|()| out)
+    }
+
+    fn one(&mut self, s: &Stmt, returns: bool, loops: u32) -> Result<Vec<CStmt>, ModelError> {
+        self.stmts(std::slice::from_ref(s), returns, loops)
+    }
+
+    fn stmt(
+        &mut self,
+        s: &Stmt,
+        returns: bool,
+        loops: u32,
+        out: &mut Vec<CStmt>,
+    ) -> Result<(), ModelError> {
+        match s {
+            Stmt::Expr(e) => out.push(CStmt::Expr(self.int_expr(e)?)),
+            Stmt::Local(Decl::Var {
+                ty,
+                name,
+                dims,
+                init,
+            }) => {
+                let (lo, hi) = self.int_range_of(ty, &format!("local variable `{name}`"))?;
+                let dims = self.dims(dims)?;
+                let n: usize = dims.iter().map(|d| *d as usize).product();
+                let mut values: Vec<CExpr> = Vec::with_capacity(n);
+                match init {
+                    Some(i) => self.init_exprs(i, &dims, &mut values)?,
+                    None => {
+                        let default = if lo > 0 || hi < 0 { lo } else { 0 };
+                        values.resize(n, CExpr::Const(default));
+                    }
+                }
+                let base = self.alloc(n, lo, hi)?;
+                for (k, v) in values.into_iter().enumerate() {
+                    out.push(CStmt::Expr(CExpr::Assign {
+                        op: None,
+                        target: Box::new(CExpr::Local(base + k as u32)),
+                        value: Box::new(v),
+                    }));
+                }
+                let e = if dims.is_empty() {
+                    Entity::Local { slot: base }
+                } else {
+                    Entity::LocalArray { base, dims }
+                };
+                self.bind(name, e)?;
+            }
+            Stmt::Local(d) => self.declare_local(d)?,
+            Stmt::Block(b) => out.extend(self.stmts(b, returns, loops)?),
+            Stmt::If(c, a, b) => {
+                let c = self.int_expr(c)?;
+                let a = self.one(a, returns, loops)?;
+                let b = match b {
+                    Some(b) => self.one(b, returns, loops)?,
+                    None => Vec::new(),
+                };
+                out.push(CStmt::If(c, a, b));
+            }
+            Stmt::While(c, b) | Stmt::DoWhile(b, c) => {
+                let cond = Some(self.int_expr(c)?);
+                let body = self.one(b, returns, loops + 1)?;
+                out.push(CStmt::Loop {
+                    cond,
+                    body,
+                    step: Vec::new(),
+                    test_first: matches!(s, Stmt::While(..)),
+                });
+            }
+            Stmt::For {
+                init,
+                cond,
+                step,
+                body,
+            } => {
+                for e in init {
+                    out.push(CStmt::Expr(self.int_expr(e)?));
+                }
+                let cond = cond.as_ref().map(|c| self.int_expr(c)).transpose()?;
+                let step = step
+                    .iter()
+                    .map(|e| self.int_expr(e))
+                    .collect::<Result<_, _>>()?;
+                let body = self.one(body, returns, loops + 1)?;
+                out.push(CStmt::Loop {
+                    cond,
+                    body,
+                    step,
+                    test_first: true,
+                });
+            }
+            Stmt::ForRange(n, ty, b) => {
+                let (lo, hi) = self.int_range_of(ty, &format!("loop variable `{n}`"))?;
+                let slot = self.alloc(1, lo, hi)?;
+                self.scopes.push(vec![(n.clone(), Entity::Local { slot })]);
+                let body = self.one(b, returns, loops + 1);
+                self.scopes.pop();
+                out.push(CStmt::ForRange {
+                    slot,
+                    lo,
+                    hi,
+                    body: body?,
+                });
+            }
+            Stmt::Return(e) => {
+                let e = match (e, returns) {
+                    (Some(e), true) => Some(self.int_expr(e)?),
+                    (None, false) => None,
+                    (Some(_), false) => {
+                        return Err(invalid(&self.context, "a void function returns a value"))
+                    }
+                    (None, true) => {
+                        return Err(invalid(&self.context, "`return;` without a value"))
+                    }
+                };
+                out.push(CStmt::Return(e));
+            }
+            Stmt::Break | Stmt::Continue if loops == 0 => {
+                return Err(invalid(
+                    &self.context,
+                    "`break` or `continue` outside a loop",
+                ))
+            }
+            Stmt::Break => out.push(CStmt::Break),
+            Stmt::Continue => out.push(CStmt::Continue),
+            Stmt::Empty => {}
+        }
+        Ok(())
+    }
+
+    /// The element expressions of a local initialiser, in order.
+    fn init_exprs(
+        &self,
+        init: &Init,
+        dims: &[u32],
+        out: &mut Vec<CExpr>,
+    ) -> Result<(), ModelError> {
+        match (init, dims.split_first()) {
+            (Init::Expr(e), None) => {
+                out.push(self.int_expr(e)?);
+                Ok(())
+            }
+            (Init::List(items), Some((d, rest))) if items.len() == *d as usize => {
+                for i in items {
+                    self.init_exprs(i, rest, out)?;
+                }
+                Ok(())
+            }
+            _ => Err(invalid(
+                &self.context,
+                "initialiser does not match the declared shape",
+            )),
+        }
+    }
+
+    /// An assignable place (`x`, `a[i]`, a local, a reference) for an assignment.
+    fn place_expr(&self, e: &Expr) -> Result<CExpr, ModelError> {
+        if self.clock_of(e)?.is_some() {
+            return Err(invalid(
+                &self.context,
+                format!("`{e}`: clocks can only be assigned by edge updates, not inside functions or expressions"),
+            ));
+        }
+        let t = self.int_expr_raw(e)?;
+        match t {
+            CExpr::Var(_) | CExpr::Elem { .. } | CExpr::Ref(_) | CExpr::RefElem { .. } => {
+                self.wrote_outside.set(true);
+                Ok(t)
+            }
+            CExpr::Local(_) | CExpr::LocalElem { .. } => Ok(t),
+            _ => Err(invalid(&self.context, format!("`{e}` cannot be assigned"))),
+        }
+    }
+
+    /// A call of a function of the declarations.
+    fn call(&self, name: &str, args: &[Expr]) -> Result<CExpr, ModelError> {
+        let f = match self.lookup(name) {
+            Some(Entity::Function(f)) => f.clone(),
+            Some(_) => {
+                return Err(invalid(
+                    &self.context,
+                    format!("`{name}` is not a function"),
+                ))
+            }
+            None => return Err(self.undeclared(name)),
+        };
+        if f.params.len() != args.len() {
+            return Err(invalid(
+                &self.context,
+                format!(
+                    "`{name}` takes {} arguments, {} given",
+                    f.params.len(),
+                    args.len()
+                ),
+            ));
+        }
+        if f.impure {
+            if !self.effects.get() {
+                return Err(invalid(
+                    &self.context,
+                    format!("side effects are not allowed here: function `{name}` assigns variables that are not its own (UPPAAL requires guards, invariants and synchronisations to be side-effect free)"),
+                ));
+            }
+            self.wrote_outside.set(true);
+        }
+        let mut out = Vec::with_capacity(args.len());
+        for (p, a) in f.params.iter().zip(args) {
+            out.push(match p {
+                ParamSlot::Value { array: false, .. } => CArg::Value(self.int_expr_raw(a)?),
+                ParamSlot::Ref { array: None, .. } => {
+                    let place = self.int_expr_raw(a)?;
+                    if !matches!(
+                        place,
+                        CExpr::Var(_)
+                            | CExpr::Elem { .. }
+                            | CExpr::Ref(_)
+                            | CExpr::RefElem { .. }
+                            | CExpr::Local(_)
+                            | CExpr::LocalElem { .. }
+                    ) {
+                        return Err(invalid(
+                            &self.context,
+                            format!("`{a}` cannot be passed by reference to `{name}`"),
+                        ));
+                    }
+                    CArg::Ref(place)
+                }
+                ParamSlot::Value { len, .. }
+                | ParamSlot::Ref {
+                    array: Some(len), ..
+                } => CArg::Array {
+                    array: self.array_place(a, *len, name)?,
+                    len: *len,
+                },
+            });
+        }
+        Ok(CExpr::Call(f, out.into()))
+    }
+
+    fn array_place(&self, a: &Expr, len: u32, f: &str) -> Result<ArrayPlace, ModelError> {
+        let total = |dims: &[u32]| dims.iter().map(|d| *d as u64).product::<u64>();
+        let (place, dims) = match a {
+            Expr::Ident(n) => match self.lookup(n) {
+                Some(Entity::VarArray { base, dims }) => (ArrayPlace::Global(*base), dims),
+                Some(Entity::LocalArray { base, dims }) => (ArrayPlace::Local(*base), dims),
+                Some(Entity::RefArrayParam { k, dims }) => (ArrayPlace::Ref(*k), dims),
+                None => return Err(self.undeclared(n)),
+                _ => {
+                    return Err(invalid(
+                        &self.context,
+                        format!("`{a}` is not an integer array variable (argument of `{f}`)"),
+                    ))
+                }
+            },
+            _ => {
+                return Err(invalid(
+                    &self.context,
+                    format!("`{a}`: arrays are passed by their name (argument of `{f}`)"),
+                ))
+            }
+        };
+        if total(dims) != u64::from(len) {
+            return Err(invalid(
+                &self.context,
+                format!("`{a}` has the wrong size for `{f}`"),
+            ));
+        }
+        Ok(place)
     }
 
     /// The processes of the `system` line: (name, template, arguments).
@@ -935,6 +1394,18 @@ impl Compiler {
     }
 
     fn update(&self, u: &Expr) -> Result<Update, ModelError> {
+        let lhs_is_clock = match u {
+            Expr::Assign(_, l, _) | Expr::IncDec(_, l) => self.clock_of(l)?.is_some(),
+            _ => false,
+        };
+        if !lhs_is_clock && has_inner_effects(u) {
+            // Calls, and assignments nested in an update (`a[i++] = 0`), run as one
+            // evaluation with side effects, in order.
+            let was = self.effects.replace(true);
+            let r = self.int_expr(u);
+            self.effects.set(was);
+            return Ok(Update::Effect(r?));
+        }
         let (op, lhs, rhs): (AssignOp, &Expr, Expr) = match u {
             Expr::Assign(op, l, r) => (*op, l, (**r).clone()),
             Expr::IncDec(k, l) => {
@@ -1037,6 +1508,8 @@ impl Compiler {
             Expr::Ident(n) => match self.lookup(n) {
                 Some(Entity::Const(v)) => CExpr::Const(*v),
                 Some(Entity::Var { slot }) => CExpr::Var(*slot),
+                Some(Entity::Local { slot }) => CExpr::Local(*slot),
+                Some(Entity::RefParam(k)) => CExpr::Ref(*k),
                 Some(Entity::Location(p, l)) => CExpr::AtLoc(*p, *l),
                 Some(Entity::Clock(_)) | Some(Entity::ClockArray { .. }) => {
                     return Err(invalid(
@@ -1078,7 +1551,28 @@ impl Compiler {
                             name: name.into(),
                         }
                     }
-                    Some(Entity::VarArray { .. } | Entity::ConstArray { .. }) => {
+                    Some(Entity::LocalArray { base, dims }) if dims.len() == idx.len() => {
+                        CExpr::LocalElem {
+                            base: *base,
+                            dims: dims.clone(),
+                            idx,
+                            name: name.into(),
+                        }
+                    }
+                    Some(Entity::RefArrayParam { k, dims }) if dims.len() == idx.len() => {
+                        CExpr::RefElem {
+                            k: *k,
+                            dims: dims.clone(),
+                            idx,
+                            name: name.into(),
+                        }
+                    }
+                    Some(
+                        Entity::VarArray { .. }
+                        | Entity::ConstArray { .. }
+                        | Entity::LocalArray { .. }
+                        | Entity::RefArrayParam { .. },
+                    ) => {
                         return Err(invalid(
                             &self.context,
                             format!("`{e}`: wrong number of indices"),
@@ -1104,6 +1598,7 @@ impl Compiler {
                 let (op, unit) = match q {
                     Quantifier::Forall => (BinOp::And, 1),
                     Quantifier::Exists => (BinOp::Or, 0),
+                    Quantifier::Sum => (BinOp::Add, 0),
                 };
                 let mut parts = Vec::new();
                 for v in lo..=hi {
@@ -1114,13 +1609,32 @@ impl Compiler {
                     CExpr::Binary(op, Box::new(l), Box::new(r))
                 })
             }
+            Expr::Assign(op, l, r) if self.effects.get() => {
+                let target = self.place_expr(l)?;
+                let value = self.int_expr_raw(r)?;
+                CExpr::Assign {
+                    op: assign_binop(*op),
+                    target: Box::new(target),
+                    value: Box::new(value),
+                }
+            }
+            Expr::IncDec(k, l) if self.effects.get() => CExpr::IncDec {
+                pre: matches!(k, IncDec::PreInc | IncDec::PreDec),
+                delta: if matches!(k, IncDec::PreInc | IncDec::PostInc) {
+                    1
+                } else {
+                    -1
+                },
+                target: Box::new(self.place_expr(l)?),
+            },
             Expr::Assign(..) | Expr::IncDec(..) => {
                 return Err(invalid(
                     &self.context,
-                    format!("assignment `{e}` inside an expression"),
+                    format!("side effects are not allowed here: assignment `{e}` (UPPAAL requires guards, invariants and synchronisations to be side-effect free)"),
                 ))
             }
-            Expr::Deadlock | Expr::Dot(..) | Expr::Call(..) => {
+            Expr::Call(name, args) => self.call(name, args)?,
+            Expr::Deadlock | Expr::Dot(..) => {
                 return Err(invalid(
                     &self.context,
                     format!("`{e}` is only allowed in queries"),
@@ -1177,9 +1691,56 @@ fn split_index(e: &Expr) -> (Option<&str>, Vec<&Expr>) {
     }
 }
 
+/// Whether `u` is more than one plain assignment: a call anywhere, an assignment below the
+/// top, or no assignment at the top.
+fn has_inner_effects(u: &Expr) -> bool {
+    fn inner(e: &Expr) -> bool {
+        let mut todo = vec![e];
+        while let Some(e) = todo.pop() {
+            match e {
+                Expr::Call(..) | Expr::Assign(..) | Expr::IncDec(..) => return true,
+                Expr::Index(a, b) | Expr::Binary(_, a, b) => todo.extend([&**a, &**b]),
+                Expr::Unary(_, a) | Expr::Dot(a, _) | Expr::Quant(_, _, _, a) => todo.push(a),
+                Expr::Cond(a, b, c) => todo.extend([&**a, &**b, &**c]),
+                Expr::Int(_) | Expr::Bool(_) | Expr::Ident(_) | Expr::Deadlock => {}
+            }
+        }
+        false
+    }
+    match u {
+        Expr::Assign(_, l, r) => inner(l) || inner(r),
+        Expr::IncDec(_, l) => inner(l),
+        _ => true,
+    }
+}
+
+/// The binary operator of a compound assignment (`None` for `=`).
+fn assign_binop(op: AssignOp) -> Option<BinOp> {
+    Some(match op {
+        AssignOp::Set => return None,
+        AssignOp::Add => BinOp::Add,
+        AssignOp::Sub => BinOp::Sub,
+        AssignOp::Mul => BinOp::Mul,
+        AssignOp::Div => BinOp::Div,
+        AssignOp::Mod => BinOp::Mod,
+        AssignOp::BitAnd => BinOp::BitAnd,
+        AssignOp::BitOr => BinOp::BitOr,
+        AssignOp::BitXor => BinOp::BitXor,
+        AssignOp::Shl => BinOp::Shl,
+        AssignOp::Shr => BinOp::Shr,
+    })
+}
+
 fn depends_on_state(e: &CExpr) -> bool {
     match e {
         CExpr::Const(_) => false,
+        CExpr::Local(_)
+        | CExpr::LocalElem { .. }
+        | CExpr::Ref(_)
+        | CExpr::RefElem { .. }
+        | CExpr::Call(..)
+        | CExpr::Assign { .. }
+        | CExpr::IncDec { .. } => true,
         CExpr::Var(_) | CExpr::Elem { .. } | CExpr::AtLoc(..) => true,
         CExpr::Table { idx, .. } => idx.iter().any(depends_on_state),
         CExpr::Unary(_, a) => depends_on_state(a),
@@ -1200,6 +1761,9 @@ impl Compiler {
         }
         Compiler {
             budget: std::cell::Cell::new(MAX_QUANTIFIER_INSTANCES),
+            effects: Cell::new(false),
+            wrote_outside: Cell::new(false),
+            frame: None,
             net: Network::empty(),
             scopes: vec![net.globals.clone(), qualified],
             context: "query".to_string(),

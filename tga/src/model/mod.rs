@@ -15,7 +15,10 @@ mod eval;
 mod network;
 
 pub use compile::{INT_MAX, INT_MIN};
-pub use eval::{CExpr, EvalError, EvalErrorKind, Site};
+pub use eval::{
+    ArrayPlace, CArg, CExpr, CFunction, CStmt, EvalError, EvalErrorKind, ParamSlot, Site,
+    MAX_LOOP_ITERATIONS,
+};
 pub use network::{
     Channel, ChannelId, ChannelKind, ClockAssign, ClockAtom, ClockBounds, ClockConstraint, ClockId,
     CompiledConstraint, DiscreteState, Edge, EdgeId, Location, LocationId, ModelError, Network,
@@ -45,14 +48,31 @@ pub enum BaseType {
     Bool,
     Clock,
     Chan,
+    /// `scalar[n]`: a symmetric set of `n` values, read as `int[0, n-1]` (keen does no
+    /// symmetry reduction, so the verdicts are the same, only the state space is larger).
+    Scalar(Expr),
+    /// `struct { int a; bool b[2]; }`: fields with their types and array dimensions.
+    Struct(Vec<Field>),
     /// A `typedef` name.
     Named(String),
+}
+
+/// A field of a struct type.
+#[derive(Clone, Debug, PartialEq, Eq, Hash)]
+pub struct Field {
+    pub ty: Type,
+    pub name: String,
+    pub dims: Vec<Expr>,
 }
 
 /// A type with its prefixes: `const int[0,3]`, `urgent broadcast chan`, `clock`, `id_t`.
 #[derive(Clone, Debug, PartialEq, Eq, Hash)]
 pub struct Type {
     pub is_const: bool,
+    /// `meta`: a variable UPPAAL leaves out of state comparisons. keen keeps it in the state,
+    /// which is the exact semantics (UPPAAL's merge is an abstraction that is only sound for
+    /// temporaries, the intended use).
+    pub meta: bool,
     pub urgent: bool,
     pub broadcast: bool,
     pub base: BaseType,
@@ -63,6 +83,7 @@ impl Type {
     pub fn plain(base: BaseType) -> Type {
         Type {
             is_const: false,
+            meta: false,
             urgent: false,
             broadcast: false,
             base,
@@ -89,6 +110,44 @@ pub enum Decl {
     },
     /// `typedef T name;`
     Typedef { ty: Type, name: String },
+    /// `T f(params) { … }` (`ret` is `None` for `void`).
+    Function(Function),
+}
+
+/// A function of the declarations.
+#[derive(Clone, Debug, PartialEq, Eq, Hash)]
+pub struct Function {
+    pub ret: Option<Type>,
+    pub name: String,
+    pub params: Vec<Param>,
+    pub body: Vec<Stmt>,
+}
+
+/// A statement of a function body.
+#[derive(Clone, Debug, PartialEq, Eq, Hash)]
+pub enum Stmt {
+    /// `e;`
+    Expr(Expr),
+    /// A local declaration (`int i = 0;` reads as one `Local` per variable).
+    Local(Decl),
+    Block(Vec<Stmt>),
+    If(Expr, Box<Stmt>, Option<Box<Stmt>>),
+    While(Expr, Box<Stmt>),
+    DoWhile(Box<Stmt>, Expr),
+    /// `for (init; cond; step) body`, each part possibly empty.
+    For {
+        init: Vec<Expr>,
+        cond: Option<Expr>,
+        step: Vec<Expr>,
+        body: Box<Stmt>,
+    },
+    /// `for (i : T) body`: `i` ranges over the integer type `T`.
+    ForRange(String, Type, Box<Stmt>),
+    Return(Option<Expr>),
+    Break,
+    Continue,
+    /// `;`
+    Empty,
 }
 
 /// A template parameter: `const int id`, `int &x`, `clock &c`, `id_t pid`.
@@ -176,6 +235,9 @@ impl System {
 
 impl fmt::Display for Type {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        if self.meta {
+            write!(f, "meta ")?;
+        }
         if self.is_const {
             write!(f, "const ")?;
         }
@@ -191,6 +253,18 @@ impl fmt::Display for Type {
             BaseType::Bool => write!(f, "bool"),
             BaseType::Clock => write!(f, "clock"),
             BaseType::Chan => write!(f, "chan"),
+            BaseType::Scalar(n) => write!(f, "scalar[{n}]"),
+            BaseType::Struct(fields) => {
+                write!(f, "struct {{")?;
+                for fl in fields {
+                    write!(f, " {} {}", fl.ty, fl.name)?;
+                    for d in &fl.dims {
+                        write!(f, "[{d}]")?;
+                    }
+                    write!(f, ";")?;
+                }
+                write!(f, " }}")
+            }
             BaseType::Named(n) => write!(f, "{n}"),
         }
     }
@@ -233,7 +307,80 @@ impl fmt::Display for Decl {
                 write!(f, ";")
             }
             Decl::Typedef { ty, name } => write!(f, "typedef {ty} {name};"),
+            Decl::Function(func) => {
+                match &func.ret {
+                    Some(t) => write!(f, "{t} ")?,
+                    None => write!(f, "void ")?,
+                }
+                writeln!(f, "{}({})", func.name, comma_list(&func.params))?;
+                write_block(f, &func.body, 0)
+            }
         }
+    }
+}
+
+fn indent(f: &mut fmt::Formatter<'_>, depth: usize) -> fmt::Result {
+    write!(f, "{:1$}", "", 4 * depth)
+}
+
+fn write_block(f: &mut fmt::Formatter<'_>, body: &[Stmt], depth: usize) -> fmt::Result {
+    writeln!(f, "{{")?;
+    for s in body {
+        indent(f, depth + 1)?;
+        write_stmt(f, s, depth + 1)?;
+        writeln!(f)?;
+    }
+    indent(f, depth)?;
+    write!(f, "}}")
+}
+
+/// Prints a statement from the current position, without a final newline; a nested statement
+/// that is not a block follows on the same line, so `else` binds as it did when parsed.
+fn write_stmt(f: &mut fmt::Formatter<'_>, s: &Stmt, depth: usize) -> fmt::Result {
+    match s {
+        Stmt::Expr(e) => write!(f, "{e};"),
+        Stmt::Local(d) => write!(f, "{d}"),
+        Stmt::Block(b) => write_block(f, b, depth),
+        Stmt::If(c, a, b) => {
+            write!(f, "if ({c}) ")?;
+            write_stmt(f, a, depth)?;
+            if let Some(b) = b {
+                write!(f, " else ")?;
+                write_stmt(f, b, depth)?;
+            }
+            Ok(())
+        }
+        Stmt::While(c, b) => {
+            write!(f, "while ({c}) ")?;
+            write_stmt(f, b, depth)
+        }
+        Stmt::DoWhile(b, c) => {
+            write!(f, "do ")?;
+            write_stmt(f, b, depth)?;
+            write!(f, " while ({c});")
+        }
+        Stmt::For {
+            init,
+            cond,
+            step,
+            body,
+        } => {
+            write!(f, "for ({}; ", comma_list(init))?;
+            if let Some(c) = cond {
+                write!(f, "{c}")?;
+            }
+            write!(f, "; {}) ", comma_list(step))?;
+            write_stmt(f, body, depth)
+        }
+        Stmt::ForRange(n, t, b) => {
+            write!(f, "for ({n} : {t}) ")?;
+            write_stmt(f, b, depth)
+        }
+        Stmt::Return(None) => write!(f, "return;"),
+        Stmt::Return(Some(e)) => write!(f, "return {e};"),
+        Stmt::Break => write!(f, "break;"),
+        Stmt::Continue => write!(f, "continue;"),
+        Stmt::Empty => write!(f, ";"),
     }
 }
 

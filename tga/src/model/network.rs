@@ -171,6 +171,9 @@ pub enum Update {
     Int { target: CExpr, value: CExpr },
     /// `clock := value` (reset when the value is 0).
     Clock { clock: ClockId, value: CExpr },
+    /// An update evaluated for its side effects on integer variables: a function call, or an
+    /// assignment with assignments or calls inside (`list[len++] = e`).
+    Effect(CExpr),
 }
 
 /// A clock assignment produced by firing a transition: `clock := value`, applied in order.
@@ -627,6 +630,9 @@ impl Network {
                     });
                 }
                 s.vars[slot.index()] = v as i32;
+            }
+            Update::Effect(e) => {
+                e.exec(&mut s.vars, &self.vars, &s.locs)?;
             }
             Update::Clock { clock, value } => {
                 let v = value.eval(&s.vars, &s.locs)?;

@@ -7,6 +7,10 @@ use super::ParseError;
 pub enum Tok {
     Ident(String),
     Int(i64),
+    /// A literal with a fraction or exponent (`3.0`, `1e-3`): doubles, refused by the parser.
+    Float(String),
+    /// A string literal (`import "lib.so"`): external functions, refused by the parser.
+    Str(String),
     /// Punctuation and operators, by their text (`->`, `-u->`, `:=`, `<=`, `{`, …).
     Punct(&'static str),
     Eof,
@@ -23,8 +27,8 @@ pub struct Token {
 // Longest first, so `<<=` wins over `<<` and `<`.
 const PUNCTS: &[&str] = &[
     "-u->", "<<=", ">>=", "-->", "->", ":=", "==", "!=", "<=", ">=", "&&", "||", "++", "--", "+=",
-    "-=", "*=", "/=", "%=", "&=", "|=", "^=", "<<", ">>", "{", "}", "(", ")", "[", "]", ";", ",",
-    ":", ".", "?", "!", "=", "<", ">", "+", "-", "*", "/", "%", "&", "|", "^",
+    "-=", "*=", "/=", "%=", "&=", "|=", "^=", "<<", ">>", "**", "{", "}", "(", ")", "[", "]", ";",
+    ",", ":", ".", "?", "!", "=", "<", ">", "+", "-", "*", "/", "%", "&", "|", "^", "'", "#",
 ];
 
 /// Splits `src` into tokens. `line0`/`col0` give the position of `src`'s first character in
@@ -98,13 +102,66 @@ pub fn lex(src: &str, file: &str, line0: u32, col0: u32) -> Result<Vec<Token>, P
             while k < chars.len() && chars[k].is_ascii_digit() {
                 k += 1;
             }
+            // `3.0`, `1e5`, `2.5e-3`: a double literal (one token, so the refusal names it).
+            let is_digit = |k: usize| chars.get(k).is_some_and(|c| c.is_ascii_digit());
+            let mut float = false;
+            if chars.get(k) == Some(&'.') && is_digit(k + 1) {
+                float = true;
+                k += 1;
+                while is_digit(k) {
+                    k += 1;
+                }
+            }
+            if matches!(chars.get(k), Some('e' | 'E')) {
+                let sign = usize::from(matches!(chars.get(k + 1), Some('+' | '-')));
+                if is_digit(k + 1 + sign) {
+                    float = true;
+                    k += 1 + sign;
+                    while is_digit(k) {
+                        k += 1;
+                    }
+                }
+            }
             col += (k - start) as u32;
             let text: String = chars[start..k].iter().collect();
+            if float {
+                out.push(Token {
+                    tok: Tok::Float(text),
+                    line: tl,
+                    col: tc,
+                });
+                continue;
+            }
             let v: i64 = text.parse().map_err(|_| {
                 ParseError::new(file, tl, tc, "an integer that fits in 64 bits", &text)
             })?;
             out.push(Token {
                 tok: Tok::Int(v),
+                line: tl,
+                col: tc,
+            });
+            continue;
+        }
+        if c == '"' {
+            let start = k + 1;
+            let mut j = start;
+            while j < chars.len() && chars[j] != '"' && chars[j] != '\n' {
+                j += 1;
+            }
+            if chars.get(j) != Some(&'"') {
+                return Err(ParseError::new(
+                    file,
+                    tl,
+                    tc,
+                    "the end of the string `\"`",
+                    "end of line",
+                ));
+            }
+            let text: String = chars[start..j].iter().collect();
+            let n = j + 1 - k;
+            advance(&mut k, &mut line, &mut col, n);
+            out.push(Token {
+                tok: Tok::Str(text),
                 line: tl,
                 col: tc,
             });
@@ -148,6 +205,8 @@ impl std::fmt::Display for Tok {
         match self {
             Tok::Ident(s) => write!(f, "`{s}`"),
             Tok::Int(v) => write!(f, "`{v}`"),
+            Tok::Float(v) => write!(f, "`{v}`"),
+            Tok::Str(v) => write!(f, "string \"{v}\""),
             Tok::Punct(p) => write!(f, "`{p}`"),
             Tok::Eof => write!(f, "end of input"),
         }

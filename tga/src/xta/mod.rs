@@ -15,15 +15,19 @@ pub(crate) mod parser;
 use crate::model::{comma_list, LocationKind, System, Template};
 use std::fmt::Write;
 
-/// A syntax error at a position of a file.
+/// A syntax error at a position of a file, or a construct of the UPPAAL language that keen
+/// recognises but does not support (`unsupported` names it).
 #[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
-#[error("{file}:{line}:{col}: expected {expected}, found {found}")]
+#[error("{}", self.render())]
 pub struct ParseError {
     pub file: String,
     pub line: u32,
     pub col: u32,
     pub expected: String,
     pub found: String,
+    /// For a recognised but unsupported feature: the message naming it, e.g. "clock rates are
+    /// not supported (hybrid automata)". `expected` and `found` are then empty.
+    pub unsupported: Option<String>,
 }
 
 impl ParseError {
@@ -34,6 +38,25 @@ impl ParseError {
             col,
             expected: expected.to_string(),
             found: found.to_string(),
+            unsupported: None,
+        }
+    }
+
+    /// The refusal of a feature keen does not support, named by `message`.
+    pub(crate) fn unsupported(file: &str, line: u32, col: u32, message: &str) -> ParseError {
+        ParseError {
+            unsupported: Some(message.to_string()),
+            ..ParseError::new(file, line, col, "", "")
+        }
+    }
+
+    fn render(&self) -> String {
+        match &self.unsupported {
+            Some(m) => format!("{}: {m}, at {}:{}", self.file, self.line, self.col),
+            None => format!(
+                "{}:{}:{}: expected {}, found {}",
+                self.file, self.line, self.col, self.expected, self.found
+            ),
         }
     }
 }
@@ -45,7 +68,7 @@ pub fn parse(src: &str, file: &str) -> Result<System, ParseError> {
 
 /// Parses one expression (a guard, an invariant, an update).
 pub fn parse_expr(src: &str, file: &str) -> Result<crate::expr::Expr, ParseError> {
-    let mut typedefs = std::collections::HashSet::new();
+    let mut typedefs = parser::Known::default();
     let mut p = parser::Parser::new(src, file, 1, 1, &mut typedefs)?;
     let e = p.expr()?;
     p.expect_eof()?;
