@@ -15,9 +15,10 @@ use std::path::{Path, PathBuf};
 
 use serde::Serialize;
 
+use domain_lang::diagnostic::Span;
 use domain_lang::diagnostic::{self, SourceFile};
 use domain_lang::lower::{analyze, Diagnostics};
-use domain_lang::model::{Controllability, Domain, Problem, TokenKind};
+use domain_lang::model::{Controllability, ControllabilitySource, Domain, Problem, TokenKind};
 
 use crate::reachability::Reachability;
 
@@ -94,6 +95,46 @@ pub struct DomainSummary {
     pub external_timelines: Vec<String>,
     /// Resource component types (accepted, but not supported by the planner).
     pub resource_types: Vec<String>,
+    /// Who decides what, and why ([`ControllabilityTable`]).
+    pub controllability: ControllabilityTable,
+}
+
+/// Which values are uncontrollable, which timelines external, and what in the source made them
+/// so (the rules are [`ControllabilitySource`]'s and `domain_lang::lower`'s timeline tags).
+#[derive(Clone, Debug, Default, PartialEq, Eq, Serialize)]
+pub struct ControllabilityTable {
+    /// Every uncontrollable value, and every value made controllable by a `<c>` marker.
+    pub values: Vec<ValueControllability>,
+    /// Every external timeline (its tokens are observations).
+    pub external_timelines: Vec<TimelineTag>,
+    /// Every `trex_external` timeline (planned; its bounded activities are uncontrollable).
+    pub delegated_timelines: Vec<TimelineTag>,
+}
+
+/// One value's row of the [`ControllabilityTable`].
+#[derive(Clone, Debug, PartialEq, Eq, Serialize)]
+pub struct ValueControllability {
+    /// `Type.Value`.
+    pub value: String,
+    /// `"uncontrollable"` or `"controllable"`.
+    pub controllability: &'static str,
+    /// `"prefix"`, `"marker"`, `"tag"` or `"default"`.
+    pub source: &'static str,
+    /// The account, e.g. ``tag `trex_external` on Camera.camera``.
+    pub why: String,
+    /// Where the reason is written, `file:line:col`.
+    pub at: String,
+}
+
+/// One timeline's row of the [`ControllabilityTable`].
+#[derive(Clone, Debug, PartialEq, Eq, Serialize)]
+pub struct TimelineTag {
+    /// `Component.timeline`.
+    pub timeline: String,
+    /// The tag that decides (`uncontrollable`, `external`, `trex_external`).
+    pub tag: String,
+    /// Where the tag is written, `file:line:col`.
+    pub at: String,
 }
 
 /// What a problem holds.
@@ -172,7 +213,7 @@ pub fn check_sources_with(
         _ => None,
     };
     CheckReport {
-        domain: a.domain.as_ref().map(summarize_domain),
+        domain: a.domain.as_ref().map(|d| summarize_domain(d, &domain_file)),
         problem: a.problem.as_ref().map(summarize_problem),
         domain_file,
         problem_file,
@@ -181,8 +222,64 @@ pub fn check_sources_with(
     }
 }
 
-fn summarize_domain(d: &Domain) -> DomainSummary {
+fn at(file: &SourceFile, span: Span) -> String {
+    let lc = file.line_col(span.start);
+    format!("{}:{}:{}", file.name, lc.line, lc.col)
+}
+
+fn controllability_table(d: &Domain, file: &SourceFile) -> ControllabilityTable {
+    let values = d
+        .values
+        .iter()
+        .filter(|v| {
+            v.controllability == Controllability::Uncontrollable
+                || matches!(v.controllability_source, ControllabilitySource::Marker(_))
+        })
+        .map(|v| {
+            let (source, span) = match &v.controllability_source {
+                ControllabilitySource::Default => ("default", v.span),
+                ControllabilitySource::Prefix => ("prefix", v.span),
+                ControllabilitySource::Marker(s) => ("marker", *s),
+                ControllabilitySource::Tag { span, .. } => ("tag", *span),
+            };
+            ValueControllability {
+                value: format!("{}.{}", d.component_types[v.component_type].name, v.name),
+                controllability: match v.controllability {
+                    Controllability::Controllable => "controllable",
+                    Controllability::Uncontrollable => "uncontrollable",
+                },
+                source,
+                why: v.controllability_source.describe(d, v.controllability),
+                at: at(file, span),
+            }
+        })
+        .collect();
+    let row = |t, tag: &str, span| TimelineTag {
+        timeline: d.timeline_name(t),
+        tag: tag.to_string(),
+        at: at(file, span),
+    };
+    ControllabilityTable {
+        values,
+        external_timelines: d
+            .timelines
+            .ids()
+            .filter_map(|t| {
+                let (tag, span) = d.timelines[t].external_tag.as_ref()?;
+                Some(row(t, tag, *span))
+            })
+            .collect(),
+        delegated_timelines: d
+            .timelines
+            .ids()
+            .filter_map(|t| Some(row(t, "trex_external", d.timelines[t].delegated?)))
+            .collect(),
+    }
+}
+
+fn summarize_domain(d: &Domain, file: &SourceFile) -> DomainSummary {
     DomainSummary {
+        controllability: controllability_table(d, file),
         name: d.name.clone(),
         origin: d.temporal_module.origin,
         horizon: d.temporal_module.horizon,
@@ -233,6 +330,42 @@ fn list(items: &[String]) -> String {
     }
 }
 
+/// The table, one line per row: `    Type.Value  uncontrollable  prefix `_`  (d.ddl:3:9)`.
+fn render_controllability(t: &ControllabilityTable) -> String {
+    let mut out = String::new();
+    if t.values.is_empty() && t.external_timelines.is_empty() && t.delegated_timelines.is_empty() {
+        return out;
+    }
+    out += "  controllability (why):\n";
+    let width = t
+        .values
+        .iter()
+        .map(|v| v.value.len())
+        .chain(t.external_timelines.iter().map(|x| x.timeline.len()))
+        .chain(t.delegated_timelines.iter().map(|x| x.timeline.len()))
+        .max()
+        .unwrap_or(0);
+    for v in &t.values {
+        out += &format!(
+            "    {:width$}  {:14}  {}  ({})\n",
+            v.value, v.controllability, v.why, v.at
+        );
+    }
+    for x in &t.external_timelines {
+        out += &format!(
+            "    {:width$}  {:14}  tag `{}`: its tokens are observations  ({})\n",
+            x.timeline, "external", x.tag, x.at
+        );
+    }
+    for x in &t.delegated_timelines {
+        out += &format!(
+            "    {:width$}  {:14}  tag `{}`: planned, its bounded activities uncontrollable  ({})\n",
+            x.timeline, "delegated", x.tag, x.at
+        );
+    }
+    out
+}
+
 /// The text rendering: diagnostics (file:line:col, source line, underline, help), then the
 /// summary and a verdict line.
 pub fn render_text(r: &CheckReport) -> String {
@@ -256,6 +389,7 @@ pub fn render_text(r: &CheckReport) -> String {
             list(&d.uncontrollable_values)
         );
         out += &format!("  external timelines: {}\n", list(&d.external_timelines));
+        out += &render_controllability(&d.controllability);
         if !d.resource_types.is_empty() {
             out += &format!(
                 "  resource types (not supported by the planner): {}\n",

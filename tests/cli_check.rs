@@ -6,7 +6,7 @@ mod support;
 use std::path::{Path, PathBuf};
 use std::process::Output;
 
-use support::{corpus, keen, root};
+use support::{corpus, keen, root, scratch};
 
 fn stdout(o: &Output) -> String {
     String::from_utf8_lossy(&o.stdout).into_owned()
@@ -348,4 +348,231 @@ fn a_mac_roman_no_break_space_is_white_space_with_a_warning() {
     let o = keen(&["plan", "--domain", d, "--problem", p, "--only", "verify"]);
     assert_eq!(o.status.code(), Some(0), "{}", stdout(&o));
     std::fs::remove_dir_all(&tmp).ok();
+}
+
+/// The GOAC shape (issue 14): `trex_external` activities, an `uncontrollable` window
+/// timeline, a `_` value and a `<c>` marker; the table of who decides what, and why, in text
+/// and JSON, with the place of each reason.
+const TAGGED: &str = "DOMAIN G { TEMPORAL_MODULE tm = [0, 100], 100;
+  COMP_TYPE SingletonStateVariable BaseT (At(), GoingTo(), _Slip(), Park()) {
+    VALUE At() [1, +INF] MEETS { GoingTo(); _Slip(); Park(); }
+    VALUE GoingTo() [10, 20] MEETS { At(); }
+    VALUE _Slip() [1, 2] MEETS { At(); }
+    VALUE <c> Park() [3, 5] MEETS { At(); } }
+  COMP_TYPE SingletonStateVariable VisT (None(), Visible()) {
+    VALUE None() [1, +INF] MEETS { Visible(); }  VALUE Visible() [1, +INF] MEETS { None(); } }
+  COMPONENT RobotBase {FLEXIBLE robot_base(trex_external)} : BaseT;
+  COMPONENT Vis {FLEXIBLE w(uncontrollable)} : VisT; }
+";
+
+fn write(test: &str, name: &str, text: &str) -> String {
+    let p = scratch(test, name);
+    std::fs::write(&p, text).unwrap();
+    p.to_str().unwrap().to_string()
+}
+
+#[test]
+fn the_controllability_table_says_why_in_text_and_json() {
+    let d = write("cli_check_tags", "g.ddl", TAGGED);
+    let o = keen(&["check", "--domain", &d]);
+    let out = stdout(&o);
+    assert_eq!(o.status.code(), Some(0), "{out}");
+    // Columns are padded: compare with runs of spaces collapsed.
+    let lines: Vec<String> = out
+        .lines()
+        .map(|l| l.split_whitespace().collect::<Vec<_>>().join(" "))
+        .collect();
+    for row in [
+        "BaseT.GoingTo uncontrollable tag `trex_external` on RobotBase.robot_base (",
+        "BaseT._Slip uncontrollable prefix `_` (",
+        "BaseT.Park controllable marker `<c>` (",
+        "Vis.w external tag `uncontrollable`: its tokens are observations (",
+        "RobotBase.robot_base delegated tag `trex_external`: planned, its bounded activities uncontrollable (",
+    ] {
+        assert!(
+            lines.iter().any(|l| l.starts_with(row)),
+            "missing {row:?} in\n{out}"
+        );
+    }
+    assert!(
+        !out.contains("BaseT.At "),
+        "a state stays controllable: {out}"
+    );
+    // The place of the reason: the tag on line 9, the marker on line 6.
+    assert!(out.contains("g.ddl:9:"), "{out}");
+    assert!(out.contains("g.ddl:6:"), "{out}");
+
+    let o = keen(&["check", "--domain", &d, "--format", "json"]);
+    let j: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let t = &j["domain"]["controllability"];
+    let rows = t["values"].as_array().unwrap();
+    let row = |v: &str| {
+        rows.iter()
+            .find(|r| r["value"] == v)
+            .unwrap_or_else(|| panic!("{v}: {t}"))
+    };
+    assert_eq!(row("BaseT.GoingTo")["controllability"], "uncontrollable");
+    assert_eq!(row("BaseT.GoingTo")["source"], "tag");
+    assert!(row("BaseT.GoingTo")["at"]
+        .as_str()
+        .unwrap()
+        .ends_with("g.ddl:9:44"));
+    assert_eq!(row("BaseT._Slip")["source"], "prefix");
+    assert_eq!(row("BaseT.Park")["controllability"], "controllable");
+    assert_eq!(row("BaseT.Park")["source"], "marker");
+    assert_eq!(rows.len(), 3, "{t}");
+    assert_eq!(t["external_timelines"][0]["timeline"], "Vis.w");
+    assert_eq!(t["external_timelines"][0]["tag"], "uncontrollable");
+    assert_eq!(
+        t["delegated_timelines"][0]["timeline"],
+        "RobotBase.robot_base"
+    );
+    assert_eq!(
+        j["domain"]["uncontrollable_values"],
+        serde_json::json!(["BaseT.GoingTo", "BaseT._Slip"])
+    );
+}
+
+/// The issue's external timeline: a layout no transition path can fill, and overlapping
+/// observations, are errors at `keen check` with their spans (file:line:col); the
+/// reproducer's own layout is valid.
+#[test]
+fn observation_layouts_nature_cannot_produce_are_located_errors() {
+    let d = write(
+        "cli_check_layout",
+        "ext.ddl",
+        "DOMAIN EXT { TEMPORAL_MODULE tm = [0, 100], 100;
+  COMP_TYPE SingletonStateVariable WinType (None(), Visible()) {
+    VALUE None() [1, +INF] MEETS { Visible(); }  VALUE Visible() [1, +INF] MEETS { None(); } }
+  COMP_TYPE SingletonStateVariable CamType (Idle(), Shoot()) {
+    VALUE Idle() [1, +INF] MEETS { Shoot(); }  VALUE Shoot() [5, 5] MEETS { Idle(); } }
+  COMPONENT Win {FLEXIBLE w(uncontrollable)} : WinType;
+  COMPONENT Cam {FLEXIBLE c(primitive)} : CamType; }
+",
+    );
+    let good = write(
+        "cli_check_layout",
+        "good.pdl",
+        "PROBLEM EXTP (DOMAIN EXT) { v1 <fact> Win.w.Visible() AT [10, 10] [100, 100] [90, 90];
+  c0 <fact> Cam.c.Idle() AT [0, 0] [1, +INF] [1, +INF];  g0 <goal> Cam.c.Shoot() AT [0, 100] [0, 100] [5, 5]; }
+",
+    );
+    let o = keen(&["check", "--domain", &d, "--problem", &good]);
+    assert_eq!(o.status.code(), Some(0), "{}", stdout(&o));
+
+    let gap = write(
+        "cli_check_layout",
+        "gap.pdl",
+        "PROBLEM EXTP (DOMAIN EXT) {
+  v1 <fact> Win.w.Visible() AT [10, 10] [20, 20] [10, 10];
+  v2 <fact> Win.w.Visible() AT [20, 20] [30, 30] [10, 10];
+}
+",
+    );
+    let o = keen(&["check", "--domain", &d, "--problem", &gap]);
+    let out = stdout(&o);
+    assert_eq!(o.status.code(), Some(2), "{out}");
+    assert!(
+        out.contains("error[E0415]: nature cannot fill the gap between observations `v1` and `v2` of `Win.w`"),
+        "{out}"
+    );
+    assert!(out.contains("gap.pdl:3:3"), "{out}");
+
+    let overlap = write(
+        "cli_check_layout",
+        "overlap.pdl",
+        "PROBLEM EXTP (DOMAIN EXT) {
+  v1 <fact> Win.w.Visible() AT [10, 10] [30, 30] [20, 20];
+  v2 <fact> Win.w.None() AT [20, 25] [40, 40] [15, 20];
+}
+",
+    );
+    let o = keen(&[
+        "check",
+        "--domain",
+        &d,
+        "--problem",
+        &overlap,
+        "--format",
+        "json",
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    let j: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let e = &j["diagnostics"][0];
+    assert_eq!(e["code"], "E0413");
+    assert!(e["file"].as_str().unwrap().ends_with("overlap.pdl"));
+    assert_eq!((e["line"].as_u64(), e["col"].as_u64()), (Some(3), Some(3)));
+}
+
+/// A rule whose relations contradict each other (both BEFORE and AFTER the same token, with
+/// disjoint bounds) is a warning at `keen check`, naming the relations; the domain's problems
+/// that do not need the rule plan and verify, one that needs it has no plan (PLATINUm loads
+/// such domains too).
+#[test]
+fn a_contradictory_rule_is_a_warning_and_only_its_uses_fail() {
+    let d = write(
+        "cli_check_contradiction",
+        "d.ddl",
+        "DOMAIN D { TEMPORAL_MODULE tm = [0, 100], 100;
+  COMP_TYPE SingletonStateVariable T (Idle(), Shoot(), Dump()) {
+    VALUE Idle() [1, +INF] MEETS { Shoot(); Dump(); }
+    VALUE Shoot() [5, 5] MEETS { Idle(); }  VALUE Dump() [10, 10] MEETS { Idle(); } }
+  COMPONENT Cam {FLEXIBLE c(primitive)} : T;
+  COMPONENT Ant {FLEXIBLE a(primitive)} : T;
+  SYNCHRONIZE Cam.c {
+    VALUE Shoot() {
+      cd0 <!> Ant.a.Dump();
+      BEFORE [0, 5] cd0;
+      AFTER [10, 20] cd0;
+    }
+  } }
+",
+    );
+    let unused = write(
+        "cli_check_contradiction",
+        "unused.pdl",
+        "PROBLEM P (DOMAIN D) { c0 <fact> Cam.c.Idle() AT [0, 0] [1, +INF] [1, +INF];
+  a0 <fact> Ant.a.Idle() AT [0, 0] [1, +INF] [1, +INF];
+  g0 <goal> Ant.a.Dump() AT [0, 100] [0, 100] [10, 10]; }
+",
+    );
+    let needed = write(
+        "cli_check_contradiction",
+        "needed.pdl",
+        "PROBLEM P (DOMAIN D) { c0 <fact> Cam.c.Idle() AT [0, 0] [1, +INF] [1, +INF];
+  a0 <fact> Ant.a.Idle() AT [0, 0] [1, +INF] [1, +INF];
+  g0 <goal> Cam.c.Shoot() AT [0, 100] [0, 100] [5, 5]; }
+",
+    );
+    let o = keen(&["check", "--domain", &d, "--problem", &unused]);
+    let out = stdout(&o);
+    assert_eq!(o.status.code(), Some(0), "{out}");
+    assert!(
+        out.contains(
+            "warning[W0408]: the relations of this rule for `Shoot` contradict each other"
+        ),
+        "{out}"
+    );
+    assert!(out.contains("d.ddl:8:"), "{out}");
+    assert_eq!(out.matches("in the contradiction").count(), 2, "{out}");
+    let o = keen(&[
+        "plan",
+        "--domain",
+        &d,
+        "--problem",
+        &unused,
+        "--only",
+        "verify",
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", stdout(&o));
+    let o = keen(&[
+        "plan",
+        "--domain",
+        &d,
+        "--problem",
+        &needed,
+        "--only",
+        "verify",
+    ]);
+    assert_eq!(o.status.code(), Some(1), "no plan: {}", stdout(&o));
 }
