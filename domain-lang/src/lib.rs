@@ -7,8 +7,10 @@
 //!
 //! The model in a few lines. A [`model::Domain`] holds parameter types (numeric ranges,
 //! enumerations), component types owning their values (parameter types, duration bounds,
-//! controllability, successor transitions with linear parameter constraints), components
-//! owning timelines (external when tagged `uncontrollable`), and synchronizations: for a
+//! controllability with its reason, successor transitions with linear parameter constraints),
+//! components owning timelines (external when tagged `uncontrollable` or `external`; a
+//! `trex_external` tag makes their bounded activities uncontrollable: see
+//! [`model::ControllabilitySource`]), and synchronizations: for a
 //! trigger (timeline, value), alternative rules whose targets are tied to the trigger by
 //! time-point constraints `Y − X ∈ [l, u]` (the meaning of every relation keyword is in
 //! [`relation`]). A [`model::Problem`] holds facts, goals and observations with their `AT`

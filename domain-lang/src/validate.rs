@@ -13,7 +13,7 @@
 //! | E0411 | a fact's or goal's duration window excludes every duration of its value |
 //! | E0412 | a fact's (or observation's) start or end window lies outside `[origin, horizon]` |
 //! | E0413 | two observations of an external timeline overlap whatever times their windows take |
-//! | E0415 | a gap before, between or after observations of an external timeline that no path of transitions can fill (successions and minimal/maximal durations; parameters aside) |
+//! | E0415 | a gap before or between observations of an external timeline that no path of transitions can fill (successions and minimal/maximal durations; parameters aside) |
 //! | W0401 | a value cannot be reached on a timeline from the timeline's facts |
 //! | W0402 | (no problem) a value has no predecessor: it can only start a timeline |
 //! | W0403 | a value has no successor: a token of it must last until the horizon |
@@ -23,6 +23,7 @@
 //! | W0408 | a synchronization rule's relations contradict each other or its tokens' durations (was E0408): the planner never applies it, so only a token that needs it has no plan; PLATINUm loads such domains and plans their other problems |
 //! | W0410 | a cycle of zero-duration values (a timeline may loop in it without time passing) |
 //! | W0412 | a goal's start or end window lies outside `[origin, horizon]` (no plan reaches it) |
+//! | W0415 | an observation that nothing can follow ends before the horizon (nothing is stated after the last observation, so the plan cannot rely on that time anyway) |
 //! | W0414 | a resource component type (accepted, but not supported by the planner) |
 
 use crate::diagnostic::{Diagnostic, Span};
@@ -536,7 +537,9 @@ enum Why {
 
 impl Validator<'_> {
     /// The observations of each external timeline, as nature lays them out: overlapping
-    /// observations (E0413), and gaps that no path of transitions can fill (E0415). Only what
+    /// observations (E0413), gaps from the origin or between observations that no path of
+    /// transitions can fill (E0415), and a last observation nothing can follow before the
+    /// horizon (W0415: the planner states nothing after the last observation). Only what
     /// is certain is reported: an order the windows leave open is not checked, nor are
     /// parameters, so an error means that no layout exists.
     fn observation_layouts(&mut self, p: &Problem) {
@@ -661,8 +664,8 @@ impl Validator<'_> {
         let t = &p.tokens[last.token];
         if self.dom.values[t.value].transitions.is_empty() {
             self.out.problem.push(
-                Diagnostic::error(
-                    "E0415",
+                Diagnostic::warning(
+                    "W0415",
                     format!(
                         "nothing can follow observation `{}`, which ends before the horizon {}",
                         t.label, p.horizon
@@ -674,7 +677,8 @@ impl Validator<'_> {
                     show(last.end.1),
                     self.dom.values[t.value].name,
                     self.dom.timeline_name(tl)
-                )),
+                ))
+                .with_note("nature's timeline after its last observation is unknown: no plan may rely on it"),
             );
         }
     }

@@ -1,6 +1,7 @@
 //! Static checks of the observations of external timelines (issue 14): observations that
-//! overlap whatever times their windows take (E0413), and gaps before, between or after them
-//! that no path of the timeline's transitions can fill (E0415), each with its span.
+//! overlap whatever times their windows take (E0413), gaps before or between them that no path
+//! of the timeline's transitions can fill (E0415), and a last one that nothing can follow
+//! before the horizon (W0415), each with its span.
 
 use domain_lang::diagnostic::{Diagnostic, Severity};
 use domain_lang::lower::analyze;
@@ -39,7 +40,7 @@ fn layout(body: &str) -> (String, Vec<Diagnostic>) {
     let (text, ds) = problem_diagnostics(body);
     let ds = ds
         .into_iter()
-        .filter(|d| d.code == "E0413" || d.code == "E0415")
+        .filter(|d| ["E0413", "E0415", "W0415"].contains(&d.code))
         .collect();
     (text, ds)
 }
@@ -184,13 +185,19 @@ fn values_that_cannot_follow_each_other_are_an_error() {
 
 #[test]
 fn nothing_before_the_first_or_after_the_last_is_an_error() {
-    // Off has no predecessor and no successor: it cannot start after the origin nor end
-    // before the horizon.
+    // Off has no predecessor and no successor: it cannot start after the origin (an error),
+    // and nature's timeline after it, before the horizon, is unknown (a warning).
     let (_, ds) = layout("s1 <fact> Sig.s.Off() AT [10, 10] [11, 11] [1, 1];");
-    let msgs: Vec<&str> = ds.iter().map(|d| d.message.as_str()).collect();
+    let msgs: Vec<(&str, &str)> = ds.iter().map(|d| (d.code, d.message.as_str())).collect();
     assert_eq!(ds.len(), 2, "{ds:#?}");
-    assert!(msgs[0].contains("nothing can precede"), "{msgs:?}");
-    assert!(msgs[1].contains("nothing can follow"), "{msgs:?}");
+    assert!(
+        msgs[0].0 == "E0415" && msgs[0].1.contains("nothing can precede"),
+        "{msgs:?}"
+    );
+    assert!(
+        msgs[1].0 == "W0415" && msgs[1].1.contains("nothing can follow"),
+        "{msgs:?}"
+    );
     // At the origin, and until the horizon: fine.
     let (_, ds) = layout("s1 <fact> Sig.s.Off() AT [0, 0] [100, 100] [1, +INF];");
     // (the duration window excludes Off's [1, 1]: E0411, not a layout error)
