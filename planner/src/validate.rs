@@ -1355,6 +1355,33 @@ impl Checker<'_> {
                     continue;
                 };
                 if !is_filler(t) {
+                    // Starting at the origin states a start window of exactly the origin; a
+                    // wider one promises starts a filler would come before.
+                    let declared_start = self
+                        .problem
+                        .tokens
+                        .iter()
+                        .find(|pt| {
+                            pt.kind == m::TokenKind::Observation
+                                && pt.timeline == dtl
+                                && Some(&pt.label) == t.label.as_ref()
+                        })
+                        .map(|pt| shift(pt.window.start));
+                    if let (0, Some(w)) = (k, declared_start) {
+                        if w != Interval::ZERO {
+                            found.push((
+                                t.id,
+                                format!(
+                                    "observation {} starts its external timeline {} at the \
+                                     origin, but the problem declares its start in {}: nature \
+                                     may start it later",
+                                    t.display_value(),
+                                    tl.qualified_name(),
+                                    PlanInterval(w)
+                                ),
+                            ));
+                        }
+                    }
                     continue;
                 }
                 let Some(vid) = self.val_of[t.id.0 as usize] else {

@@ -231,3 +231,37 @@ fn the_validator_rejects_a_filler_passed_off_as_a_declared_observation() {
     let r = validate(&d, &p, &plan);
     assert!(!r.is_valid(), "{r}");
 }
+
+/// A first observation that may start at the origin or later: pinning it at the origin would
+/// narrow nature's promise (before, the planner did that), and nature's `None` cannot last 0,
+/// so no single link states it: an error naming it.
+#[test]
+fn a_first_start_window_holding_the_origin_and_more_is_an_error() {
+    let (d, p) = load(
+        EXT,
+        "v1 <fact> Win.w.Visible() AT [0, 10] [100, 100] [90, 100];",
+    );
+    let (label, after, why) = layout_error(&d, &p);
+    assert_eq!((label.as_str(), after), ("v1", None));
+    assert!(why.contains("holds the origin"), "{why}");
+}
+
+/// The validator on its own: a first observation started at the origin states only a start
+/// window of exactly the origin.
+#[test]
+fn the_validator_rejects_a_first_observation_pinned_at_the_origin() {
+    let (d, p) = load(
+        EXT,
+        "v1 <fact> Win.w.Visible() AT [0, 0] [100, 100] [100, 100];",
+    );
+    let plan = found(&d, &p);
+    assert!(validate(&d, &p, &plan).is_valid());
+    let (_, wider) = load_moved(
+        EXT,
+        "v1 <fact> Win.w.Visible() AT [0, 0] [100, 100] [100, 100];",
+        "v1",
+        Interval::finite(0, 10),
+    );
+    let r = validate(&d, &wider, &plan);
+    assert!(!r.is_valid(), "{r}");
+}

@@ -149,7 +149,11 @@ pub(super) fn layout(
                 .iter()
                 .any(|t| t.to == pt.value)
         });
-        if !(meets && start.includes(&range)) {
+        // At the origin only an exact start: a first start window that holds the origin and
+        // later times promises more than a start at the origin (a filler of nature's may come
+        // first), and no single link states both.
+        let at_origin = prev.is_some() || start == Interval::ZERO;
+        if !(meets && at_origin && start.includes(&range)) {
             // A gap: nature's fillers, the last one linked from the origin over the declared
             // start window, the others from their start over their value's duration.
             if range.lb > start.ub || (range.ub > start.lb && !start.includes(&range)) {
@@ -161,8 +165,7 @@ pub(super) fn layout(
                         PlanInterval(start)
                     ),
                     None => format!(
-                        "its start window {} holds the origin and later times: it neither \
-                         starts at the origin nor after one of nature's values there",
+                        "its start window {} begins before the origin",
                         PlanInterval(start)
                     ),
                 }));
@@ -178,6 +181,14 @@ pub(super) fn layout(
                 }
             }
             let Some(fillers) = filled else {
+                if prev.is_none() && start.includes(&Interval::ZERO) {
+                    return Err(err(format!(
+                        "its start window {} holds the origin and later times: nature may \
+                         start it at the origin or after values of its own, and no single \
+                         contingent link states both",
+                        PlanInterval(start)
+                    )));
+                }
                 return Err(err(format!(
                     "nature must go from {} in {} to {}() starting in {}, and no path of \
                      {}'s values (each lasting as the domain says, one contingent link per \
