@@ -595,9 +595,22 @@ fn qualify(c: &Compiler, net: &Network, e: &Expr) -> Result<Expr, ModelError> {
 fn qualify_other(c: &Compiler, net: &Network, e: &Expr) -> Result<Expr, ModelError> {
     let q = |x: &Expr| qualify(c, net, x).map(Box::new);
     Ok(match e {
+        Expr::Dot(..) if c.flat_field(e).is_some() => {
+            return qualify(c, net, &c.flat_field(e).expect("checked"));
+        }
         Expr::Dot(p, field) => {
             let pname = match &**p {
                 Expr::Ident(n) => n.clone(),
+                // `P.s.a`: a field of a struct variable of a process.
+                Expr::Dot(..) => match qualify(c, net, p)? {
+                    Expr::Ident(n) => n,
+                    _ => {
+                        return Err(ModelError::Invalid {
+                            context: "query".into(),
+                            message: format!("`{e}`: expected a struct variable before `.`"),
+                        })
+                    }
+                },
                 Expr::Call(n, args) => {
                     let vals = args
                         .iter()
@@ -618,7 +631,11 @@ fn qualify_other(c: &Compiler, net: &Network, e: &Expr) -> Result<Expr, ModelErr
                     })
                 }
             };
-            if net.process_by_name(&pname).is_none() {
+            let is_struct = matches!(
+                c.lookup(&pname),
+                Some(crate::model::compile::Entity::Struct)
+            );
+            if !is_struct && net.process_by_name(&pname).is_none() {
                 return Err(ModelError::Undeclared {
                     context: "query".into(),
                     name: pname,

@@ -214,6 +214,46 @@ system P;
     );
 }
 
+const STRUCTS: &str = r#"
+typedef struct { int[0,9] a; bool b[2]; } pair_t;
+pair_t s = { 3, { true, false } };
+pair_t arr[2];
+const int K = 1;
+process P() {
+pair_t mine;
+state s0, s1;
+init s0;
+trans s0 -> s1 { guard s.a == 3 && s.b[0]; assign arr[K].a = s.a + 1, arr[0].b[1] = true, mine.a = 7; };
+}
+system P;
+"#;
+
+#[test]
+fn structs_are_variables_of_their_fields() {
+    let n = net(STRUCTS);
+    assert_verdicts(
+        &n,
+        &[
+            ("E<> P.s1 && arr[1].a == 4 && arr[0].b[1]", true),
+            ("E<> P.mine.a == 7 && s.b[1] == false", true),
+            ("E<> arr[0].a != 0", false),
+        ],
+    );
+    let e = Network::compile(
+        &tga::xta::parse(
+            "typedef struct { int a; } t; void f(t x) { } system P;",
+            "m.xta",
+        )
+        .unwrap(),
+    )
+    .unwrap_err();
+    assert!(
+        e.to_string()
+            .contains("structs are supported as variables only"),
+        "{e}"
+    );
+}
+
 const COMMITTED: &str = r#"
 int x;
 int seen;
@@ -416,7 +456,7 @@ fn exported_xml_has_document_unique_location_ids() {
 
 #[test]
 fn functions_round_trip_through_both_formats() {
-    for src in [BY_REFERENCE, LOOPS, COMMITTED] {
+    for src in [BY_REFERENCE, LOOPS, COMMITTED, STRUCTS] {
         let sys = tga::xta::parse(src, "m.xta").unwrap();
         let again =
             tga::xta::parse(&tga::xta::print(&sys), "p.xta").unwrap_or_else(|e| panic!("{e}"));

@@ -63,6 +63,9 @@ pub(crate) enum Entity {
         k: u32,
         dims: Arc<[u32]>,
     },
+    /// A variable of a struct type: its fields are declared as `name.field` (arrays of structs
+    /// as one array per field, the struct's dimensions first).
+    Struct,
 }
 
 /// The frame of the function being compiled.
@@ -131,7 +134,7 @@ impl Network {
 }
 
 impl Compiler {
-    fn lookup(&self, name: &str) -> Option<&Entity> {
+    pub(crate) fn lookup(&self, name: &str) -> Option<&Entity> {
         for s in self.scopes.iter().rev() {
             if let Some((_, e)) = s.iter().rev().find(|(n, _)| n == name) {
                 return Some(e);
@@ -213,7 +216,7 @@ impl Compiler {
             BaseType::Struct(_) => {
                 return Err(invalid(
                     &self.context,
-                    format!("`{ty}`: struct types are not supported"),
+                    format!("`{ty}`: structs are supported as variables only (not as parameters, return values or ranges)"),
                 ))
             }
             BaseType::Clock => RType::Clock,
@@ -344,6 +347,18 @@ impl Compiler {
                 let cf = r?;
                 self.bind(&f.name, Entity::Function(Arc::new(cf)))
             }
+            Decl::Typedef { ty, name } if self.struct_fields(ty).is_some() => {
+                self.bind(name, Entity::Type(ty.clone()))
+            }
+            Decl::Var {
+                ty,
+                name,
+                dims,
+                init,
+            } if self.struct_fields(ty).is_some() => {
+                let fields = self.struct_fields(ty).unwrap_or_default();
+                self.declare_struct(ty.is_const, name, dims, &fields, init.as_ref(), prefix)
+            }
             Decl::Typedef { ty, name } => {
                 // Resolve now so ranges refer to the constants visible here.
                 let rt = self.resolve_type(ty)?;
@@ -445,6 +460,85 @@ impl Compiler {
                 self.bind(name, entity)
             }
         }
+    }
+
+    /// The fields of a struct type (directly or through typedefs), `None` for other types.
+    fn struct_fields(&self, ty: &Type) -> Option<Vec<super::Field>> {
+        match &ty.base {
+            BaseType::Struct(f) => Some(f.clone()),
+            BaseType::Named(n) => match self.lookup(n) {
+                Some(Entity::Type(t)) => self.struct_fields(&t.clone()),
+                _ => None,
+            },
+            _ => None,
+        }
+    }
+
+    /// Declares a struct variable as one variable per field, named `name.field`, with the
+    /// variable's dimensions before the field's.
+    fn declare_struct(
+        &mut self,
+        is_const: bool,
+        name: &str,
+        dims: &[Expr],
+        fields: &[super::Field],
+        init: Option<&Init>,
+        prefix: &str,
+    ) -> Result<(), ModelError> {
+        let inits: Vec<Option<Init>> = match init {
+            None => vec![None; fields.len()],
+            Some(Init::List(items)) if dims.is_empty() && items.len() == fields.len() => {
+                items.iter().cloned().map(Some).collect()
+            }
+            Some(_) => {
+                return Err(invalid(
+                    &self.context,
+                    format!("initialiser of struct `{name}`: one value per field (arrays of structs cannot be initialised)"),
+                ))
+            }
+        };
+        for (f, i) in fields.iter().zip(inits) {
+            let mut ty = f.ty.clone();
+            ty.is_const |= is_const;
+            let d = Decl::Var {
+                ty,
+                name: format!("{name}.{}", f.name),
+                dims: dims.iter().chain(&f.dims).cloned().collect(),
+                init: i,
+            };
+            self.declare(&d, prefix)?;
+        }
+        self.bind(name, Entity::Struct)
+    }
+
+    /// `s.a`, `arr[i].b[j]` as the flattened field variable `s.a`, `arr.b[i][j]`, when the
+    /// root is a struct variable.
+    pub(crate) fn flat_field(&self, e: &Expr) -> Option<Expr> {
+        let mut idx = Vec::new();
+        let mut fields = Vec::new();
+        let mut cur = e;
+        let root = loop {
+            match cur {
+                Expr::Index(a, i) => {
+                    idx.push((**i).clone());
+                    cur = a;
+                }
+                Expr::Dot(a, f) => {
+                    fields.push(f.as_str());
+                    cur = a;
+                }
+                Expr::Ident(n) => break n,
+                _ => return None,
+            }
+        };
+        if fields.is_empty() || !matches!(self.lookup(root), Some(Entity::Struct)) {
+            return None;
+        }
+        fields.reverse();
+        let name = format!("{root}.{}", fields.join("."));
+        Some(idx.into_iter().rev().fold(Expr::Ident(name), |a, i| {
+            Expr::Index(Box::new(a), Box::new(i))
+        }))
     }
 
     /// Inside a function body: typedefs only (variables are statements, see [`Self::stmts`]).
@@ -1525,6 +1619,10 @@ impl Compiler {
                 }
                 None => return Err(self.undeclared(n)),
             },
+            Expr::Index(..) | Expr::Dot(..) if self.flat_field(e).is_some() => {
+                let flat = self.flat_field(e).expect("checked");
+                self.int_expr_raw(&flat)?
+            }
             Expr::Index(..) => {
                 let (name, idx) = split_index(e);
                 let Some(name) = name else {
