@@ -24,8 +24,10 @@
 //! within the problem's duration window. The timeline starts at the origin, and each token
 //! starts where the one before ends. With `[p, q]` the range the links before give the
 //! previous boundary (the previous observation's end, or `[0, 0]` at the origin):
-//! - observation `k` *meets* the one before (or starts at the origin) when its start window
-//!   holds all of `[p, q]` and the domain allows the succession: PLATINUm reads consecutive
+//! - observation `k` *meets* the one before when its start window holds all of `[p, q]` and
+//!   the domain allows the succession, and starts at the origin when its start window is
+//!   exactly the origin (one that holds the origin and later times is an error: nature may
+//!   start it there or after values of its own, which no single link states); PLATINUm reads consecutive
 //!   observations as contiguous (its `ObservationBehaviorCheckingResolver` rejects a gap
 //!   between two of them as an incomplete behaviour);
 //! - else the gap is nature's: *fillers* along a path of the timeline's transitions (shortest
