@@ -5,7 +5,8 @@ survey keen on them.
 PLATINUm (github:pstlab/PLATINUm) deleted its examples from HEAD; every `.pdl` that ever existed
 in any branch is taken at the newest commit that still holds it, and paired with the `.ddl` of
 that same commit which declares the domain the problem names (`PROBLEM p (DOMAIN d)`) and
-every component the problem uses, the one nearest to it in the tree. The corpus is never part of keen's repository: `extract` writes it
+every component the problem uses, the one nearest to it in the tree (then the one whose file
+name shares the longest prefix with the problem's). The corpus is never part of keen's repository: `extract` writes it
 to a directory of your choice.
 
     scripts/platinum-corpus.py extract --git /path/to/PLATINUm/.git --out /tmp/platinum
@@ -92,7 +93,9 @@ def extract(args):
                     # the one that declares every component the problem names, then the
                     # nearest in the tree.
                     missing = len(uses - set(COMPONENT_DECL.findall(blob(b))))
-                    candidates.append((missing, -len(common), path))
+                    stem = len(os.path.commonprefix([os.path.basename(pdl),
+                                                     os.path.basename(path)]))
+                    candidates.append((missing, -len(common), -stem, path))
         pair_dir = os.path.join(args.out, f"{n:04d}")
         os.makedirs(pair_dir, exist_ok=True)
         with open(os.path.join(pair_dir, os.path.basename(pdl)), "wb") as f:
@@ -100,7 +103,7 @@ def extract(args):
         ddl = ""
         resources = False
         if candidates:
-            ddl = sorted(candidates)[0][2]
+            ddl = sorted(candidates)[0][-1]
             dtext = blob(trees[c][ddl])
             resources = bool(RESOURCE.search(dtext))
             with open(os.path.join(pair_dir, os.path.basename(ddl)), "wb") as f:
