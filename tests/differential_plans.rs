@@ -125,6 +125,11 @@ struct Tally {
     plans: usize,
     no_plan: usize,
     simulations: usize,
+    /// Plans with a twin (`plangen::Tok::twin`).
+    twins: usize,
+    /// DC plans whose game nature would win if it owned the StateVars' duration checks
+    /// ([`nature_owns_duration_checks`]): the fourbythree shape.
+    statevar_shape: usize,
 }
 
 /// The semantics in which `stnu` is compared, with their index in [`Tally`]'s pairs: both,
@@ -555,7 +560,47 @@ fn plan_opts() -> Options {
 /// natures, without a violation.
 fn judge_plan(spec: &plangen::Spec, tally: &mut Tally, seed: u64) -> Result<(), String> {
     let (d, p) = spec.ddl();
-    judge_ddl(&d, &p, tally, seed)
+    let plans = tally.plans;
+    judge_ddl(&d, &p, tally, seed)?;
+    let twin = spec.lanes.iter().flatten().any(|t| t.twin);
+    tally.twins += usize::from(twin && tally.plans > plans);
+    Ok(())
+}
+
+/// The game's model as keen encoded the StateVars before 8f76eeb: every edge that breaks a
+/// value's duration bounds is nature's (`-u->`), also when it leaves a controllable value. In
+/// a timed game a synchronisation is nature's when any of its edges is, so nature could then
+/// execute a controllable point through such an edge, at a duration the plan's network
+/// forbids but the domain's check sees (the value declared looser than the network bounds
+/// the token), and win by `bad`. This is the fourbythree disagreement (native DC, game
+/// losing); the sweep counts the generated plans that have its shape.
+fn nature_owns_duration_checks(xta: &str) -> String {
+    let mut statevar = false;
+    let mut out = String::with_capacity(xta.len() + 64);
+    for line in xta.lines() {
+        if line.starts_with("process ") {
+            statevar = line.starts_with("process SV_");
+        }
+        if statevar && line.contains("guard") && line.contains("assign bad = 1") {
+            out.push_str(&line.replacen(" -> ", " -u-> ", 1));
+        } else {
+            out.push_str(line);
+        }
+        out.push('\n');
+    }
+    out
+}
+
+/// The standard-semantics game of `plan` under [`nature_owns_duration_checks`].
+fn old_statevar_game(
+    plan: &planner::plan::Plan,
+    domain: &domain_lang::model::Domain,
+) -> Result<Verdict, String> {
+    let mut model = keen::encode::GameNet::from_plan(plan, domain, Semantics::Standard)
+        .and_then(|g| g.to_model())
+        .map_err(|e| e.to_string())?;
+    model.xta = nature_owns_duration_checks(&model.xta);
+    keen::vv::solve_model(&model, &game_opts()).map_err(|e| e.to_string())
 }
 
 /// [`judge_plan`] on a domain and problem text.
@@ -564,7 +609,7 @@ fn judge_ddl(d: &str, p: &str, tally: &mut Tally, seed: u64) -> Result<(), Strin
         Ok(loaded) => loaded,
         // Windows that contradict each other: lowering proves there is no plan.
         Err(e)
-            if e.domain.is_empty()
+            if e.domain.iter().all(|d| d.severity != Severity::Error)
                 && e.problem
                     .iter()
                     .all(|d| d.code == "E0409" || d.severity != Severity::Error) =>
@@ -610,6 +655,10 @@ fn judge_ddl(d: &str, p: &str, tally: &mut Tally, seed: u64) -> Result<(), Strin
                 "the planner says DC {planner_dc}, RUL⁻ {rul}"
             )));
         }
+        if rul && sem.1 == Semantics::Standard && verdict == Verdict::Winning {
+            tally.statevar_shape +=
+                usize::from(old_statevar_game(&plan, &domain).map_err(show)? == Verdict::Losing);
+        }
         if rul && sem.1 == Semantics::Standard {
             let mut controllers = vec![Controller::from_plan(plan.clone())
                 .map_err(|e| show(format!("DC, yet no dispatcher: {e}")))?];
@@ -646,6 +695,57 @@ fn generated_plans_agree_on_every_route() {
     // committed token, 54bfc08; 60 % before), and most plans an uncertain duration.
     assert!(tally.plans * 3 >= tally.cases, "{tally:?}");
     assert!(tally.with_contingent * 2 >= tally.plans, "{tally:?}");
+    // The fourbythree shape is drawn, and often enough to be a sweep of its own.
+    assert!(tally.twins * 10 >= tally.plans, "{tally:?}");
+    assert!(tally.statevar_shape * 200 >= tally.plans, "{tally:?}");
+}
+
+/// The fourbythree disagreement (issue 14 §4; PLATINUm's
+/// `domains/fourbythree/beta/fourbythree.ddl`, its plan before 54bfc08), reduced to three
+/// timelines: `Work` is declared `[1, +INF]` but lasts exactly 6 through the `On` it starts
+/// and ends with (`Unscrew` and `Operating` there), and starts after nature's `Move` ends.
+/// Native DC and the brute-force oracle say DC; the game said losing because nature owned
+/// the StateVar's duration-violation edges: once `Move` ended late, `Work` started after
+/// the earliest time its end may have, and nature ended it at once (the lane clock below
+/// `Work`'s domain minimum), setting `bad`. Fixed by 8f76eeb (a StateVar edge has the
+/// controllability of the value it leaves); the plan's own lane guard does not bound the
+/// lane clock there (its constant, 18 ticks, exceeds the lane's others: `print::imply`).
+#[test]
+fn fourbythree_controllable_value_timed_by_a_synchronisation() {
+    let domain = "DOMAIN SVC { TEMPORAL_MODULE tm = [0, 30], 30;
+  COMP_TYPE SingletonStateVariable AT (Rest(), Move(), Done()) {
+    VALUE Rest() [1, +INF] MEETS { Move(); }
+    VALUE <u> Move() [1, 10] MEETS { Done(); }
+    VALUE Done() [1, +INF] MEETS { Rest(); } }
+  COMP_TYPE SingletonStateVariable BT (Idle(), Work()) {
+    VALUE Idle() [1, +INF] MEETS { Work(); }
+    VALUE Work() [1, +INF] MEETS { Idle(); } }
+  COMP_TYPE SingletonStateVariable CT (Off(), On()) {
+    VALUE Off() [1, +INF] MEETS { On(); }
+    VALUE On() [6, 6] MEETS { Off(); } }
+  COMPONENT A {FLEXIBLE a(primitive)} : AT;
+  COMPONENT B {FLEXIBLE b(primitive)} : BT;
+  COMPONENT C {FLEXIBLE c(primitive)} : CT;
+  SYNCHRONIZE B.b { VALUE Work() { cd A.a.Done(); c2 C.c.On();
+    START-START [-30, 0] cd; START-START [0, 0] c2; END-END [0, 0] c2; } } }
+";
+    let problem = "PROBLEM SVCP (DOMAIN SVC) {
+  f0 <fact> A.a.Rest() AT [0, 0] [1, +INF] [1, +INF];
+  f1 <fact> B.b.Idle() AT [0, 0] [1, +INF] [1, +INF];
+  f2 <fact> C.c.Off() AT [0, 0] [1, +INF] [1, +INF];
+  g <goal> B.b.Work() AT [0, +INF] [0, 25] [0, +INF]; }
+";
+    let mut tally = Tally::default();
+    judge_ddl(domain, problem, &mut tally, 1).unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(
+        (tally.plans, tally.dc[0], tally.brute[0]),
+        (1, 1, 1),
+        "{tally:?}"
+    );
+    assert_eq!(
+        tally.statevar_shape, 1,
+        "the old StateVars lose it: {tally:?}"
+    );
 }
 
 /// Defect 3 of issue #19, the issue's reproducer: a rigid uncontrollable `U() [5, 5]` meets a
@@ -690,11 +790,13 @@ fn defect3_generated_zero_long_rigid_uncontrollable() {
                 lower: 0,
                 width: Some(0),
                 uncontrollable: false,
+                twin: false,
             },
             plangen::Tok {
                 lower: 0,
                 width: Some(0),
                 uncontrollable: true,
+                twin: false,
             },
         ]],
         observations: vec![],

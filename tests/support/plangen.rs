@@ -6,8 +6,11 @@
 //! uncertain durations, several tokens in sequence on one timeline (shared timelines), rigid
 //! uncertain durations (`l = u`), zero-duration values (`[0, x]`), observations (an external
 //! timeline whose token ends nature fixes within windows, each observation's duration bounded
-//! too), and synchronisations between timelines. The spec is a proptest value, so a failing
-//! case shrinks to a minimal one.
+//! too), synchronisations between timelines, and *twins*: a controllable value declared loose
+//! in the domain whose duration a synchronisation states instead (fourbythree's `Unscrew`,
+//! timed by the `Operating` it starts and ends with), so that the plan's network bounds a
+//! token more tightly than its StateVar's duration check does. The spec is a proptest value,
+//! so a failing case shrinks to a minimal one.
 
 use proptest::prelude::*;
 
@@ -25,6 +28,11 @@ pub struct Tok {
     pub width: Option<i64>,
     /// Nature ends it (`<u>`).
     pub uncontrollable: bool,
+    /// Controllable and not its lane's first: [`Spec::ddl`] declares its value
+    /// `[min(lower, 1), +INF]` and states its duration by a twin token of its own component
+    /// (`W<i>_<j>`, value `On()` of this duration) that starts and ends with it. The
+    /// network is the same ([`Spec::net`] ignores the flag).
+    pub twin: bool,
 }
 
 /// One observation: nature ends it `[lower, lower + width]` after the previous one ends
@@ -94,11 +102,16 @@ fn tok() -> impl Strategy<Value = Tok> {
         prop_oneof![2 => Just(0i64), 3 => 1i64..=4],
         prop_oneof![1 => Just(Some(0i64)), 3 => (1i64..=4).prop_map(Some), 1 => Just(None)],
         prop::bool::weighted(0.5),
+        prop::bool::weighted(0.3),
     )
-        .prop_map(|(lower, width, u)| Tok {
-            lower,
-            width: if u { Some(width.unwrap_or(3)) } else { width },
-            uncontrollable: u,
+        .prop_map(|(lower, width, u, twin)| {
+            let twin = twin && !u;
+            Tok {
+                lower,
+                width: if u { Some(width.unwrap_or(3)) } else { width },
+                uncontrollable: u,
+                twin,
+            }
         })
 }
 
@@ -108,6 +121,18 @@ fn end(lanes: usize) -> impl Strategy<Value = End> {
         index,
         start,
     })
+}
+
+/// The synchronisations of value `key` (lane, token) in `blocks`, added empty when new.
+fn block(blocks: &mut Vec<((usize, usize), Vec<String>)>, key: (usize, usize)) -> &mut Vec<String> {
+    let pos = match blocks.iter().position(|(k, _)| *k == key) {
+        Some(p) => p,
+        None => {
+            blocks.push((key, Vec::new()));
+            blocks.len() - 1
+        }
+    };
+    &mut blocks[pos].1
 }
 
 /// The proptest strategy of specs: 1 to 3 lanes of 1 to 3 tokens, up to 3 observations,
@@ -155,6 +180,7 @@ pub fn spec() -> impl Strategy<Value = Spec> {
                     goals,
                 };
                 s.limit_contingents();
+                s.shape_twins();
                 s
             })
     })
@@ -172,6 +198,68 @@ impl Spec {
                     t.uncontrollable = false;
                 } else {
                     left -= 1;
+                }
+            }
+        }
+    }
+
+    /// Twins as fourbythree's `Unscrew`: never a lane's first token (a fact: its duration is
+    /// its value's) nor its last (the goal, which the planner ends at the horizon: a token
+    /// follows); at least 2 long, so often longer than its lane's other bounds (`Unscrew`
+    /// lasts 6 next to `Idle`'s 1: the game's lane guard then leaves the duration to the
+    /// network); starting at or after the end of an uncontrollable token of another lane (the
+    /// first there is), as `Unscrew` after the arm's `_MovingTo`, so that nature may start it
+    /// later than its end's earliest time minus its domain minimum.
+    fn shape_twins(&mut self) {
+        for lane in &mut self.lanes {
+            lane[0].twin = false;
+            for t in lane.iter_mut().filter(|t| t.twin) {
+                t.lower = t.lower.max(2);
+            }
+            if lane.iter().any(|t| t.twin) {
+                // `Idle [1, +INF]` before `Unscrew`: a bound below the twin's.
+                lane[0].width = None;
+                lane[0].lower = lane[0].lower.min(1);
+                lane[0].uncontrollable = false;
+            }
+            if lane.last().is_some_and(|t| t.twin) {
+                lane.push(Tok {
+                    lower: 1,
+                    width: None,
+                    uncontrollable: false,
+                    twin: false,
+                });
+            }
+        }
+        let nature: Vec<(usize, usize)> = self
+            .lanes
+            .iter()
+            .enumerate()
+            .flat_map(|(i, lane)| {
+                lane.iter()
+                    .enumerate()
+                    .filter(|(_, t)| t.uncontrollable)
+                    .map(move |(j, _)| (i, j))
+            })
+            .collect();
+        for (i, lane) in self.lanes.iter().enumerate() {
+            for (j, _) in lane.iter().enumerate().filter(|(_, t)| t.twin) {
+                if let Some(&(k, m)) = nature.iter().find(|(k, _)| *k != i) {
+                    // The twin's own rule (nature's token does not need a twin after it).
+                    self.syncs.push(Sync {
+                        from: End {
+                            lane: i,
+                            index: j,
+                            start: true,
+                        },
+                        to: End {
+                            lane: k,
+                            index: m,
+                            start: false,
+                        },
+                        lower: -self.horizon,
+                        upper: Some(0),
+                    });
                 }
             }
         }
@@ -285,11 +373,24 @@ impl Spec {
     /// goal `V<m−1>` (within the goal window of the lane, if any). A synchronisation becomes
     /// `END-END`, `START-END`, `END-START` or `START-START [l, u]` from its reference token's
     /// value to its constrained one (an observation's value with `<?>`: nature's tokens are
-    /// never planned). Observations are
+    /// never planned). A twin's value is declared `[min(lower, 1), +INF]`; component
+    /// `W<i>_<j>` (fact `Off()` at the origin) has `On()` of the twin's duration, which the
+    /// twin's rule makes start and end with it. Observations are
     /// facts of the external component `Ext`, end windows cumulated from their durations,
     /// the last one ending at the horizon.
     pub fn ddl(&self) -> (String, String) {
         let h = self.horizon;
+        let twins: Vec<(usize, usize)> = self
+            .lanes
+            .iter()
+            .enumerate()
+            .flat_map(|(i, lane)| {
+                lane.iter()
+                    .enumerate()
+                    .filter(|(_, t)| t.twin)
+                    .map(move |(j, _)| (i, j))
+            })
+            .collect();
         let mut d = format!("DOMAIN GEN {{\n\tTEMPORAL_MODULE temporal_module = [0, {h}], {h};\n");
         let bound = |w: Option<i64>, lower: i64| match w {
             Some(w) => format!("{}", lower + w),
@@ -308,11 +409,14 @@ impl Spec {
                 } else {
                     "Rest".into()
                 };
+                let declared = if t.twin {
+                    format!("[{}, +INF]", t.lower.min(1))
+                } else {
+                    format!("[{}, {}]", t.lower, bound(t.width, t.lower))
+                };
                 d += &format!(
-                    "\t\tVALUE {}V{j}() [{}, {}]\n\t\tMEETS {{ {next}(); }}\n",
+                    "\t\tVALUE {}V{j}() {declared}\n\t\tMEETS {{ {next}(); }}\n",
                     if t.uncontrollable { "<u> " } else { "" },
-                    t.lower,
-                    bound(t.width, t.lower)
                 );
             }
             d += "\t\tVALUE Rest() [0, +INF]\n\t\tMEETS { V0(); }\n\t}\n";
@@ -332,8 +436,19 @@ impl Spec {
             }
             d += "\t}\n";
         }
+        for &(i, j) in &twins {
+            let t = &self.lanes[i][j];
+            d += &format!(
+                "\tCOMP_TYPE SingletonStateVariable TW{i}_{j} (Off(), On())\n\t{{\n\t\tVALUE Off() [0, +INF]\n\t\tMEETS {{ On(); }}\n\t\tVALUE On() [{}, {}]\n\t\tMEETS {{ Off(); }}\n\t}}\n",
+                t.lower,
+                bound(t.width, t.lower)
+            );
+        }
         for i in 0..self.lanes.len() {
             d += &format!("\tCOMPONENT L{i} {{FLEXIBLE l(primitive)}} : T{i};\n");
+        }
+        for &(i, j) in &twins {
+            d += &format!("\tCOMPONENT W{i}_{j} {{FLEXIBLE w(primitive)}} : TW{i}_{j};\n");
         }
         if n_obs > 0 {
             d += "\tCOMPONENT Ext {FLEXIBLE e(uncontrollable)} : TExt;\n";
@@ -356,15 +471,7 @@ impl Spec {
             if !obs && s.to.lane == s.from.lane {
                 continue; // a lane's own order is its MEETS chain
             }
-            let key = (s.from.lane, from);
-            let pos = match blocks.iter().position(|(k, _)| *k == key) {
-                Some(p) => p,
-                None => {
-                    blocks.push((key, Vec::new()));
-                    blocks.len() - 1
-                }
-            };
-            let list = &mut blocks[pos].1;
+            let list = block(&mut blocks, (s.from.lane, from));
             let c = list.len();
             let side = |start: bool| if start { "START" } else { "END" };
             list.push(format!(
@@ -374,6 +481,11 @@ impl Spec {
                 side(s.to.start),
                 s.lower,
                 s.upper.map_or("+INF".to_string(), |u| u.to_string())
+            ));
+        }
+        for &(i, j) in &twins {
+            block(&mut blocks, (i, j)).push(format!(
+                "\t\t\ttw W{i}_{j}.w.On();\n\t\t\tSTART-START [0, 0] tw;\n\t\t\tEND-END [0, 0] tw;\n"
             ));
         }
         blocks.sort_by_key(|(k, _)| *k);
@@ -410,6 +522,9 @@ impl Spec {
                     m - 1
                 );
             }
+        }
+        for &(i, j) in &twins {
+            p += &format!("\ttw{i}_{j} <fact> W{i}_{j}.w.Off() AT [0, 0] [0, +INF] [0, +INF];\n");
         }
         // Each observation's end window is exactly its start window plus its duration (so
         // nature's choice is one contingent link); the one whose end could pass the horizon
