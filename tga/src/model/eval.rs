@@ -171,7 +171,7 @@ pub enum EvalErrorKind {
 }
 
 /// Loop iterations allowed in one top-level evaluation (functions may loop forever).
-pub const MAX_LOOP_ITERATIONS: u64 = 10_000_000;
+pub const MAX_LOOP_ITERATIONS: u64 = 1_000_000;
 
 /// A place a reference points to: a global variable slot, or a slot of the frame stack.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
