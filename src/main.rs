@@ -168,6 +168,10 @@ enum Command {
         /// pipeline then stops after the DC stages, exit 1).
         #[arg(long)]
         allow_non_dc: bool,
+        /// Fill every planned timeline from the origin to the horizon (keen's stricter rule);
+        /// by default a timeline's head and tail stay open, as in PLATINUm.
+        #[arg(long)]
+        complete_timelines: bool,
         #[command(flatten)]
         semantics: SemanticsFlag,
     },
@@ -479,6 +483,7 @@ fn run(cli: Cli) -> ExitCode {
             runs,
             sim_seed,
             allow_non_dc,
+            complete_timelines,
             semantics,
         } => {
             use keen::pipeline::{ControllerChoice, Only};
@@ -508,6 +513,7 @@ fn run(cli: Cli) -> ExitCode {
                 runs,
                 sim_seed,
                 semantics: semantics.get(),
+                complete_timelines,
             };
             let o = keen::plan_cmd::plan_command(&req);
             print_out(&o.stdout);

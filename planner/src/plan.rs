@@ -273,8 +273,23 @@ pub struct Plan {
     /// Token-level relations (see [`Relation`]).
     #[serde(default)]
     pub relations: Vec<Relation>,
+    /// Which coverage rule the plan follows (`planner::search`'s *Timeline coverage*): `true`,
+    /// every planned timeline runs from the origin to the horizon (keen's former rule, and
+    /// what a plan file without the field means: plans written before the field were made
+    /// that way); `false`, a timeline's head and tail stay open (PLATINUm's rule, the
+    /// planner's default).
+    #[serde(default = "complete_by_default", skip_serializing_if = "is_true")]
+    pub complete_timelines: bool,
     /// The temporal network.
     pub network: Network,
+}
+
+fn complete_by_default() -> bool {
+    true
+}
+
+fn is_true(b: &bool) -> bool {
+    *b
 }
 
 /// A plan that breaks a structural invariant (see [`Plan::check_well_formed`]).
@@ -299,6 +314,7 @@ impl Plan {
             horizon,
             timelines: Vec::new(),
             relations: Vec::new(),
+            complete_timelines: true,
             network: Network {
                 time_points: vec![TimePoint {
                     name: "origin".into(),

@@ -11,13 +11,18 @@
 //! The validator requires, for a valid plan:
 //! - **horizon**: the plan's origin and horizon are the problem's; `N` is consistent;
 //! - **timelines**: one plan timeline per domain timeline (by `Component.timeline`), with the
-//!   same external flag; planned timelines cover `[origin, horizon]` (first start entailed at
-//!   the origin, last end entailed at or after the horizon: the horizon never cuts a token short,
-//!   whatever nature does) and consecutive tokens share their time point (or are entailed equal);
-//!   nothing the plan commits to leaves the horizon: every token of a planned timeline ends
-//!   inside `[origin, horizon]` in every schedule, except the last one when it is `planned`
-//!   (the filler that covers the horizon), which must start inside it (PLATINUm keeps every
-//!   token inside; keen lets the covering filler run on so that nature is never cut short);
+//!   same external flag; consecutive tokens share their time point (or are entailed equal);
+//!   coverage follows the plan's `complete_timelines` (absent: `true`, the rule old plan files
+//!   were made under). With `false` (PLATINUm's rule, the planner's default), a planned
+//!   timeline's head and tail are open: its first start need not be at the origin nor its last
+//!   end at the horizon, a timeline may have no token at all, and every token lies inside
+//!   `[origin, horizon]` in every schedule (first start and every end entailed there). With
+//!   `true`, planned timelines cover `[origin, horizon]` (first start entailed at the origin,
+//!   last end entailed at or after the horizon: the horizon never cuts a token short, whatever
+//!   nature does); every token ends inside `[origin, horizon]` in every schedule, except the
+//!   last one when it is `planned` (the filler that covers the horizon), which must start
+//!   inside it (PLATINUm keeps every token inside; keen lets the covering filler run on so
+//!   that nature is never cut short);
 //! - **values**: each token's value belongs to its timeline's type, with one parameter per
 //!   declared parameter, each inside its type, and the value's controllability (external
 //!   timelines: uncontrollable);
@@ -425,8 +430,14 @@ impl Checker<'_> {
         // Coverage of planned timelines.
         let origin = TimePointId::ORIGIN;
         let h = self.plan.horizon - self.plan.origin;
+        // Under the open rule (`complete_timelines: false`) a planned timeline's head and tail
+        // are unknown: no token, no obligation, only the horizon bounds the tokens there are.
+        let complete = self.plan.complete_timelines;
         for tl in self.plan.timelines.iter().filter(|t| !t.external) {
             let (Some(first), Some(last)) = (tl.tokens.first(), tl.tokens.last()) else {
+                if !complete {
+                    continue;
+                }
                 self.out.push(Violation {
                     kind: ViolationKind::Timeline,
                     token: None,
@@ -441,7 +452,20 @@ impl Checker<'_> {
                 continue;
             };
             let s = self.dist.implied(origin, first.start);
-            if s != Interval::ZERO {
+            if !complete && !Interval::finite(0, h).includes(&s) {
+                self.out.push(Violation {
+                    kind: ViolationKind::Horizon,
+                    token: Some(first.id),
+                    rule: None,
+                    message: format!(
+                        "first token of {} starts in {} (relative to the origin), not surely \
+                         inside the horizon [0, {h}]",
+                        tl.qualified_name(),
+                        PlanInterval(s)
+                    ),
+                });
+            }
+            if complete && s != Interval::ZERO {
                 self.out.push(Violation {
                     kind: ViolationKind::Timeline,
                     token: Some(first.id),
@@ -454,7 +478,7 @@ impl Checker<'_> {
                 });
             }
             let e = self.dist.implied(origin, last.end);
-            if e.lb < Bound::Finite(h) {
+            if complete && e.lb < Bound::Finite(h) {
                 self.out.push(Violation {
                     kind: ViolationKind::Timeline,
                     token: Some(last.id),
@@ -467,7 +491,7 @@ impl Checker<'_> {
             let inside = Interval::finite(0, h);
             let n = tl.tokens.len();
             for (k, t) in tl.tokens.iter().enumerate() {
-                let covering = k + 1 == n && t.role == TokenRole::Planned;
+                let covering = complete && k + 1 == n && t.role == TokenRole::Planned;
                 let (what, x) = if covering {
                     ("starts", t.start)
                 } else {

@@ -135,6 +135,9 @@ pub struct PipelineOptions {
     pub controller: ControllerChoice,
     /// When the controller may react to an observation, in every stage from planning on.
     pub semantics: Semantics,
+    /// Plan every timeline from the origin to the horizon
+    /// ([`search::Options::complete_timelines`]); by default heads and tails stay open.
+    pub complete_timelines: bool,
 }
 
 /// Which controller the pipeline synthesizes.
@@ -173,6 +176,7 @@ impl Default for PipelineOptions {
             only: None,
             controller: ControllerChoice::Auto,
             semantics: Semantics::Standard,
+            complete_timelines: false,
         }
     }
 }
@@ -912,6 +916,7 @@ fn plan_stage(run: &mut Run<'_>, domain: &Domain, problem: &Problem) -> Option<P
         node_limit: run.opts.node_limit,
         allow_non_dc: run.opts.allow_non_dc,
         semantics: run.opts.semantics,
+        complete_timelines: run.opts.complete_timelines,
         ..search::Options::default()
     };
     let outcome = match search::plan(domain, problem, &opts) {

@@ -72,13 +72,29 @@
 //! starts are not empty (`_Visible() AT [40, 58] [90, 95] [35, 50]`: from the origin over
 //! `[90, 95]`, started in `[45, 55]`).
 //!
+//! **Timeline coverage.** By default a planned timeline's *head* (before its first token) and
+//! *tail* (after its last) stay open, as in PLATINUm, whose gap flaws are only ever found
+//! between two adjacent tokens of a component (`TimelineBehaviorPlanningResolver.doFindFlaws`
+//! pairs `list[i]`, `list[i + 1]` of the active decisions, from the first `StateVariableGapResolver`
+//! of 2016 to today; `GapType` has no origin or horizon case). An open head or tail is a time
+//! the plan says nothing about: the timeline's value there is unknown, no token, link or
+//! filler stands for it, no rule can rely on it, and neither the controller nor nature has an
+//! obligation there (the network has no point in it; the game's lane waits in `init` before
+//! the first start and is `done` after the last end). The first start and the last end are
+//! bounded only by their tokens' own windows and by the horizon (one link each from the
+//! origin over `[0, H]`); a planned timeline with no token at all stays empty, as in PLATINUm.
+//! With [`Options::complete_timelines`] the search fills the head and tail too (keen's former
+//! rule, see *Flaws and resolvers*, 3.); the plan records which rule it follows
+//! ([`Plan::complete_timelines`]) for the validator and the game.
+//!
 //! **Horizon.** Nothing the plan commits to leaves `[origin, horizon]`: every fact, goal,
-//! expanded target and filler ends inside it; only the last token of a planned timeline, when
-//! the search adds it to cover the horizon, may run on past it (so that nature's durations are
-//! never cut short), and it starts inside it. When a committed token ends a timeline, it ends
-//! exactly at the horizon. The search STN bounds each committed end as soon as the token exists
-//! (so the search prunes); the plan states the bound once per timeline (the covering filler's
-//! start, or the committed last end), which implies the others along the timeline. PLATINUm
+//! expanded target and filler ends inside it. With [`Options::complete_timelines`], only the
+//! last token of a planned timeline, when the search adds it to cover the horizon, may run on
+//! past it (so that nature's durations are never cut short), and it starts inside it; when a
+//! committed token ends a timeline, it ends exactly at the horizon. The search STN bounds each
+//! committed end as soon as the token exists (so the search prunes); the plan states the bound
+//! once per timeline (the covering filler's start, the committed last end, or, for an open
+//! tail, the last end inside the horizon), which implies the others along the timeline. PLATINUm
 //! keeps every token inside; a fact outside the horizon is [`PlanningError::FactOutsideHorizon`].
 //!
 //! **Flaws and resolvers**, in the order they are picked:
@@ -104,9 +120,11 @@
 //! 3. *gap completion*, timelines in domain order, left to right: join two consecutive tokens
 //!    directly when the succession is allowed, else through a path of the successor graph
 //!    (shortest first, interior values distinct, at most [`Options::max_gap_path`] fillers),
-//!    with the transitions' parameter constraints; the first token is tied to the origin and the
-//!    last one made to end at or after the horizon the same way (a timeline covers the whole
-//!    horizon, and nature is never cut short by it). Fillers are justified like any token,
+//!    with the transitions' parameter constraints. With [`Options::complete_timelines`], the
+//!    first token is also tied to the origin and the last one made to end at or after the
+//!    horizon the same way (a timeline covers the whole horizon, and nature is never cut short
+//!    by it), and an empty timeline gets a path of its own; by default the head and tail are
+//!    left open instead (*Timeline coverage*). Fillers are justified like any token,
 //!    at once (their synchronizations tie timelines together: fail first).
 //! 4. at a leaf, parameters left open are grounded (smallest values first), the plan is built,
 //!    and (unless [`Options::allow_non_dc`]) checked for dynamic controllability; a non-DC
@@ -165,6 +183,10 @@ pub struct Options {
     /// [`temporal::Semantics::InstantaneousReaction`] (UPPAAL-TIGA's reading), not under the
     /// default [`temporal::Semantics::Standard`].
     pub semantics: temporal::Semantics,
+    /// Fill every planned timeline from the origin to the horizon (keen's former rule, module
+    /// docs, *Timeline coverage*); by default a timeline's head and tail stay open, as in
+    /// PLATINUm. Recorded in the plan ([`Plan::complete_timelines`]).
+    pub complete_timelines: bool,
 }
 
 impl Default for Options {
@@ -176,6 +198,7 @@ impl Default for Options {
             allow_non_dc: false,
             max_gap_path: 4,
             semantics: temporal::Semantics::Standard,
+            complete_timelines: false,
         }
     }
 }
@@ -1050,6 +1073,7 @@ impl Search<'_> {
                 with,
             } => self.assign_target(st, trigger, rule, assigned, created, with),
             Alt::Fill { tl, gap, path } => self.fill(st, tl, gap, &path),
+            Alt::Open { tl, gap } => self.leave_open(st, tl, gap),
         }
     }
 
@@ -1423,8 +1447,13 @@ impl Search<'_> {
             if self.d.timelines[TimelineId::from_index(tl)].external {
                 continue;
             }
+            // Open heads and tails (module docs, *Timeline coverage*): an empty timeline
+            // stays empty; the first and last tokens are only bounded by the horizon.
             if st.seq[tl].is_empty() {
-                return Some((tl, Gap::Empty));
+                if self.opts.complete_timelines {
+                    return Some((tl, Gap::Empty));
+                }
+                continue;
             }
             if !st.start_closed[tl] {
                 return Some((tl, Gap::Origin));
@@ -1494,6 +1523,9 @@ impl Search<'_> {
     }
 
     fn complete_gap(&mut self, st: State, (tl, gap): (usize, Gap)) -> Expand {
+        if !self.opts.complete_timelines && matches!(gap, Gap::Origin | Gap::Horizon) {
+            return Expand::Choose(st, vec![Alt::Open { tl, gap }]);
+        }
         let tlid = TimelineId::from_index(tl);
         let (from, to) = match gap {
             Gap::Empty => (None, None),
@@ -1531,6 +1563,33 @@ impl Search<'_> {
             .map(|path| Alt::Fill { tl, gap, path })
             .collect();
         Expand::Choose(st, alts)
+    }
+
+    /// Close the head (`Gap::Origin`) or tail (`Gap::Horizon`) of timeline `tl` without a
+    /// filler: its first start (last end) is stated inside the horizon, which implies the
+    /// bound for every other token of the timeline (module docs, *Timeline coverage*).
+    fn leave_open(&mut self, st: &mut State, tl: usize, gap: Gap) -> Result<bool, Stop> {
+        let h = self.p.horizon - self.p.origin;
+        let point = match gap {
+            Gap::Origin => st.toks[st.seq[tl][0] as usize].start,
+            Gap::Horizon => match st.seq[tl].last() {
+                Some(&t) => st.toks[t as usize].end,
+                None => return Ok(true),
+            },
+            Gap::Empty | Gap::Inner(_) => {
+                return Err(Stop::Error(PlanningError::Internal(
+                    "only a timeline's head or tail stays open".into(),
+                )))
+            }
+        };
+        if !self.require(ORIGIN, point, Interval::finite(0, h))? {
+            return Ok(false);
+        }
+        match gap {
+            Gap::Origin => st.start_closed[tl] = true,
+            _ => st.end_closed[tl] = true,
+        }
+        Ok(true)
     }
 
     /// Insert `path` fillers into the gap and join everything.
@@ -1716,6 +1775,7 @@ impl Search<'_> {
         let mut plan = Plan::new(self.p.origin, self.p.horizon);
         plan.domain = Some(d.name.clone());
         plan.problem = Some(self.p.name.clone());
+        plan.complete_timelines = self.opts.complete_timelines;
         // Representatives → plan time points, origin first, then in token order.
         let mut map: Vec<Option<u32>> = vec![None; st.n_points as usize];
         map[ORIGIN as usize] = Some(0);
@@ -1879,6 +1939,8 @@ enum Alt {
         gap: Gap,
         path: Vec<ValueId>,
     },
+    /// Leave a timeline's head or tail open (the default rule).
+    Open { tl: usize, gap: Gap },
 }
 
 /// A choice point on the search stack.
