@@ -59,6 +59,7 @@ pub mod check;
 pub mod dc;
 pub mod encode;
 pub mod exec;
+pub mod explain;
 pub mod pipeline;
 pub mod plan_cmd;
 pub mod reachability;

@@ -205,12 +205,15 @@ pub fn render_text(r: &PipelineReport) -> String {
             let _ = writeln!(s, "{line}");
         }
     }
-    if let Some(c) = r
+    if let Some((n, c)) = r
         .native_dc
         .as_ref()
-        .and_then(|n| n.conflict.as_ref())
+        .and_then(|n| n.conflict.as_ref().map(|c| (n, c)))
         .filter(|_| r.exit_code != exit::OK)
     {
+        if let Some(p) = r.found_plan() {
+            s.push_str(&crate::explain::NativeExplanation::new(p, c, n.semantics).to_text());
+        }
         let _ = writeln!(s, "conflict cycle (value {}):", c.value);
         for e in &c.edges {
             let _ = writeln!(
