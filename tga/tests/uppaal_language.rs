@@ -526,6 +526,21 @@ fn uppaal_train_gate_answers_every_query_as_documented() {
             .unwrap_or_else(|e| panic!("{}: {e}", q.query));
         assert_eq!(out.verdict, Verdict::Satisfied, "{}", q.query);
     }
+    // The same model with a gate that never lets a stopped train go: the leads-to properties
+    // and deadlock freedom fail, safety still holds.
+    let broken = src.replace("len &gt; 0", "len &gt; 7");
+    let m = tga::xml::parse(&broken, "broken.xml").unwrap();
+    let n = Network::compile(&m.system).unwrap();
+    for q in &m.queries {
+        let s = q.query.to_string();
+        let want = if s.contains("-->") || s.contains("deadlock") {
+            Verdict::NotSatisfied
+        } else {
+            Verdict::Satisfied
+        };
+        let out = check(&n, &q.query, &ReachOptions::default()).unwrap();
+        assert_eq!(out.verdict, want, "{s}");
+    }
 }
 
 #[test]
