@@ -265,3 +265,18 @@ fn the_validator_rejects_a_first_observation_pinned_at_the_origin() {
     let r = validate(&d, &wider, &plan);
     assert!(!r.is_valid(), "{r}");
 }
+
+/// Nothing is stated after the last observation: the timeline ends with it (no rule may rely
+/// on what nature does next, and a filler there would need an unbounded link).
+#[test]
+fn nothing_is_stated_after_the_last_observation() {
+    let (d, p) = load(
+        EXT,
+        "v1 <fact> Win.w.Visible() AT [10, 10] [50, 50] [40, 40];",
+    );
+    let plan = found(&d, &p);
+    assert!(validate(&d, &p, &plan).is_valid());
+    let toks = window_tokens(&plan);
+    assert_eq!(toks.last().unwrap().1.as_deref(), Some("v1"));
+    assert_eq!(toks.len(), 2);
+}
