@@ -69,7 +69,7 @@ fn both_verdicts_by_default_with_their_times() {
     let (code, stdout, stderr) = verify(&[]);
     assert_eq!(code, 1, "{stdout}{stderr}");
     assert!(
-        stdout.contains("native DC: NO (RUL⁻, checked in "),
+        stdout.contains("native DC: NO (RUL⁻, standard semantics, checked in "),
         "{stdout}"
     );
     assert!(stdout.contains("game DC: losing ("), "{stdout}");
