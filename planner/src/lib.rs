@@ -2,7 +2,8 @@
 //!
 //! Model. A [`plan::Plan`] is a set of timelines, one per component timeline of the domain,
 //! each a sequence of tokens (a value with parameters, held between a start and an end time
-//! point) that covers `[origin, horizon]`; the time points form an STNU whose contingent links
+//! point) inside `[origin, horizon]` (a timeline's head and tail stay open unless
+//! [`search::Options::complete_timelines`] asks to cover the horizon); the time points form an STNU whose contingent links
 //! are the durations of uncontrollable values and the ends of observations. [`search::plan`]
 //! builds such a plan by flaw resolution over the typed `Domain`/`Problem` of `domain_lang`,
 //! keeping only dynamically controllable ones (checked with [`temporal`]);
@@ -27,9 +28,9 @@
 //!     panic!("the lamp can be switched on")
 //! };
 //! assert!(dc && planner::validate::validate(&domain, &problem, &plan).is_valid());
-//! // Off, On (nature ends it within [2, 5]), then Off until the horizon.
+//! // Off, then On (nature ends it within [2, 5]); after it the timeline's tail stays open.
 //! let values: Vec<&str> = plan.timelines[0].tokens.iter().map(|t| t.value.as_str()).collect();
-//! assert_eq!(values, ["Off", "On", "Off"]);
+//! assert_eq!(values, ["Off", "On"]);
 //! ```
 
 pub mod plan;

@@ -72,7 +72,15 @@ fn the_validator_rejects_a_planned_token_passed_off_as_a_fact() {
         "PROBLEM P (DOMAIN LAMP) { f0 <fact> Cam.c.Shoot() AT [0, 0] [5, 5] [5, 5];
            l0 <fact> Lamp.l.Off() AT [0, 0] [100, 100] [1, +INF]; }",
     );
-    let (mut plan, _) = found(&d, &p);
+    // Complete timelines, so that the camera has a planned token after the fact.
+    let opts = Options {
+        complete_timelines: true,
+        ..Options::default()
+    };
+    let Ok(Outcome::Found { plan, .. }) = plan(&d, &p, &opts) else {
+        panic!("the lamp problem has a plan")
+    };
+    let mut plan = *plan;
     // The camera's `Idle` after the fact is planned; make it a second `Shoot` "fact".
     let tl = plan
         .timelines

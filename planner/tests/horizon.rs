@@ -34,7 +34,12 @@ fn goal_problem(at: &str) -> (Domain, Problem) {
 }
 
 fn found(d: &Domain, p: &Problem) -> Plan {
-    match plan(d, p, &Options::default()) {
+    // These cases are about the horizon rule of complete timelines (the covering filler).
+    let opts = Options {
+        complete_timelines: true,
+        ..Options::default()
+    };
+    match plan(d, p, &opts) {
         Ok(Outcome::Found { plan, dc: true, .. }) => *plan,
         other => panic!("expected a DC plan, got {other:?}"),
     }

@@ -14,6 +14,15 @@ fn run(ddl: &Path, pdl: &Path) -> Result<Outcome, PlanningError> {
 }
 
 fn run_with(ddl: &Path, pdl: &Path, allow_non_dc: bool) -> Result<Outcome, PlanningError> {
+    run_opts(ddl, pdl, allow_non_dc, false)
+}
+
+fn run_opts(
+    ddl: &Path,
+    pdl: &Path,
+    allow_non_dc: bool,
+    complete_timelines: bool,
+) -> Result<Outcome, PlanningError> {
     let d = std::fs::read_to_string(ddl).unwrap();
     let p = std::fs::read_to_string(pdl).unwrap();
     let (domain, problem) =
@@ -22,6 +31,7 @@ fn run_with(ddl: &Path, pdl: &Path, allow_non_dc: bool) -> Result<Outcome, Plann
     let opts = Options {
         time_limit: Some(Duration::from_secs(5)),
         allow_non_dc,
+        complete_timelines,
         ..Options::default()
     };
     let out = plan(&domain, &problem, &opts)?;
@@ -107,18 +117,27 @@ fn resources_are_not_supported_yet() {
     );
 }
 
+/// PLATINUm's `dc` satellite problems are DC when timelines' tails stay open (PLATINUm's
+/// rule); filled to the horizon (`complete_timelines`) they are not, and a non-DC plan is
+/// returned only on request.
 #[test]
 fn satellite_non_dc_plans_on_request() {
     let Some(dir) = common::corpus() else { return };
     let dir = dir.join("ddl3");
     for g in ["g1", "g3"] {
-        let o = run_with(
-            &dir.join("satellite__dc__satellite_u10.ddl"),
-            &dir.join(format!("satellite__dc__satellite_u10_{g}.pdl")),
-            true,
+        let (ddl, pdl) = (
+            dir.join("satellite__dc__satellite_u10.ddl"),
+            dir.join(format!("satellite__dc__satellite_u10_{g}.pdl")),
         );
+        let o = run_opts(&ddl, &pdl, true, true);
         assert!(
             summary(&o).starts_with("found dc=false"),
+            "{g}: {}",
+            summary(&o)
+        );
+        let o = run_opts(&ddl, &pdl, false, false);
+        assert!(
+            summary(&o).starts_with("found dc=true"),
             "{g}: {}",
             summary(&o)
         );

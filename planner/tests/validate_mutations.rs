@@ -22,7 +22,12 @@ fn rover(
     let p = std::fs::read_to_string(dir.join("rover.pdl")).unwrap();
     let (domain, problem) = domain_lang::lower::load(&d, Some(&p)).unwrap();
     let problem = problem.unwrap();
-    let Outcome::Found { plan, .. } = plan(&domain, &problem, &Options::default()).unwrap() else {
+    // Complete timelines: several mutations below break the coverage of the horizon.
+    let opts = Options {
+        complete_timelines: true,
+        ..Options::default()
+    };
+    let Outcome::Found { plan, .. } = plan(&domain, &problem, &opts).unwrap() else {
         panic!("{name} has a plan")
     };
     (domain, problem, *plan)
