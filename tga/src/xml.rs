@@ -190,6 +190,14 @@ fn read_tree(src: &str, file: &str) -> Result<Node, ParseError> {
         .ok_or_else(|| err(file, (1, 1), "an `<nta>` element", "none"))
 }
 
+/// The `kind` attribute of a label as a user reads it.
+fn kind_text(kind: Option<&str>) -> String {
+    match kind {
+        Some(k) => format!("kind \"{k}\""),
+        None => "a label without a kind".to_string(),
+    }
+}
+
 /// Records the entity references of `raw` (text as written, starting at `start`).
 fn entity_shifts(raw: &str, start: (u32, u32), out: &mut Vec<(u32, u32, u32)>) {
     let chars: Vec<char> = raw.chars().collect();
@@ -375,7 +383,7 @@ fn template(t: &Node, file: &str, typedefs: &mut Known) -> Result<Template, Pars
                         file,
                         lab.pos,
                         "a label of kind `invariant`",
-                        &format!("kind {other:?}"),
+                        &kind_text(other),
                     ))
                 }
             }
@@ -474,7 +482,7 @@ fn template(t: &Node, file: &str, typedefs: &mut Known) -> Result<Template, Pars
                         file,
                         lab.pos,
                         "a label of kind select, guard, synchronisation or assignment",
-                        &format!("kind {other:?}"),
+                        &kind_text(other),
                     ))
                 }
             }

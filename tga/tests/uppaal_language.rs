@@ -428,6 +428,10 @@ fn xml_error_columns_count_the_file_as_written() {
     let src = "<nta><declaration>clock x;</declaration><template><name>P</name>\n<location id=\"a\"/><init ref=\"a\"/>\n<transition><source ref=\"a\"/><target ref=\"a\"/><label kind=\"guard\">x &gt;= 1 &amp;&amp; x &lt;= &lt;= 1</label></transition></template>\n<system>system P;</system></nta>";
     let e = tga::xml::parse(src, "m.xml").unwrap_err();
     assert_eq!((e.line, e.col), position_of(src, "&lt;= 1"), "{e}");
+    // Messages name what the file says, never internal debug text.
+    let odd = src.replace("kind=\"guard\"", "kind=\"weight\"");
+    let e = tga::xml::parse(&odd, "m.xml").unwrap_err();
+    assert!(e.to_string().contains("found kind \"weight\""), "{e}");
 }
 
 #[test]
