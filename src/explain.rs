@@ -424,16 +424,13 @@ impl GameExplanation {
         );
         for m in &self.moves {
             let when = m.at.map_or(String::new(), |t| format!("at {} ", round3(t)));
-            let what = if m.points.is_empty() {
-                m.game.clone()
-            } else {
-                m.points
-                    .iter()
-                    .map(ToString::to_string)
-                    .collect::<Vec<_>>()
-                    .join(", ")
-            };
-            let _ = writeln!(s, "  {when}{} executes {what}", m.by);
+            if m.points.is_empty() {
+                // A move of no plan point (a monitor firing): the game's own words.
+                let _ = writeln!(s, "  {when}{}: {}", m.by, m.game);
+                continue;
+            }
+            let what: Vec<String> = m.points.iter().map(ToString::to_string).collect();
+            let _ = writeln!(s, "  {when}{} executes {}", m.by, what.join(", "));
         }
         let _ = writeln!(s, "  then: {}", self.outcome);
         s

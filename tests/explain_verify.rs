@@ -114,3 +114,58 @@ fn plan_explains_a_non_dc_plan() {
         "{text}"
     );
 }
+
+/// The game's line of play names the plan points its moves execute, at times in the domain's
+/// units (the game's clock `t` over its scale, 3 ticks per unit here).
+#[test]
+fn game_moves_are_named_by_tokens_and_domain_times() {
+    use keen::explain::GameExplanation;
+    use planner::search::{plan, Options, Outcome};
+    use planner::temporal::Semantics;
+    use tga::game::{CounterNode, CounterStrategy};
+    let (domain, problem) = domain_lang::lower::load(DOMAIN, Some(PROBLEM)).unwrap();
+    let opts = Options {
+        allow_non_dc: true,
+        ..Options::default()
+    };
+    let Ok(Outcome::Found { plan, .. }) = plan(&domain, &problem.unwrap(), &opts) else {
+        panic!("a consistent plan");
+    };
+    let leaf = |state: &str, environment: &str| CounterNode {
+        state: state.into(),
+        environment: environment.into(),
+        spoiled: None,
+        controller: Vec::new(),
+    };
+    let mut root = leaf(
+        "(L_C_c.k0_Idle) t=0",
+        "wait forever: the goal is never reached",
+    );
+    let mut moved = leaf(
+        "(L_C_c.k1_Move) t=3",
+        "wait 30, then take L_C_c.k1_Move -> L_C_c.k2_Done, SV_C_c.v_Move -> SV_C_c.v_Done",
+    );
+    moved.spoiled = Some(Box::new(leaf(
+        "(L_C_c.k2_Done) t=33",
+        "the objective is violated",
+    )));
+    root.controller.push((
+        "controller waits 3 and takes L_C_c.k0_Idle -> L_C_c.k1_Move, SV_C_c.v_Idle -> SV_C_c.v_Move".into(),
+        moved,
+    ));
+    let e = GameExplanation::new(
+        &plan,
+        &domain,
+        Semantics::Standard,
+        &CounterStrategy { root },
+    )
+    .expect("the plan encodes");
+    let text = e.to_text();
+    for line in [
+        "at 1 controller executes the start of Move #1 on C.c",
+        "at 11 nature executes the end of Move #1 on C.c",
+        "then: the objective is violated",
+    ] {
+        assert!(text.contains(line), "missing `{line}` in\n{text}");
+    }
+}
