@@ -279,17 +279,20 @@ fn native_route(
         "native DC: {} (RUL⁻, {semantics} semantics, checked in {ms:.3} ms)\n",
         if dc { "yes" } else { "NO" }
     );
-    if let Some(c) = &conflict {
-        text.extend(
-            crate::dc::conflict_text(&net, c)
-                .lines()
-                .map(|l| format!("  {l}\n")),
-        );
+    let explanation = conflict
+        .as_ref()
+        .map(|c| crate::explain::NativeExplanation::new(plan, c, semantics));
+    if let (Some(c), Some(e)) = (&conflict, &explanation) {
+        let conflict = crate::dc::conflict_text(&net, c);
+        for l in e.to_text().lines().chain(conflict.lines()) {
+            text.push_str(&format!("  {l}\n"));
+        }
     }
     let value = json!({
         "dynamically_controllable": dc,
         "time_ms": ms,
         "conflict": conflict.as_ref().map(|c| crate::dc::conflict_json(&net, c)),
+        "explanation": explanation,
     });
     Ok((value, text, dc))
 }
@@ -325,11 +328,20 @@ fn game_route(
     if let Some(n) = &g.note {
         text.push_str(&format!("  {n}\n"));
     }
-    if let Some(c) = &g.counter {
+    let explanation = match &g.counter {
+        Some(c) => Some(
+            crate::explain::GameExplanation::new(plan, domain, req.semantics, c)
+                .map_err(|e| e.to_string())?,
+        ),
+        None => None,
+    };
+    if let (Some(c), Some(e)) = (&g.counter, &explanation) {
+        text.extend(e.to_text().lines().map(|l| format!("  {l}\n")));
         text.push_str("  counter-strategy (nature's spoiling moves):\n");
         text.extend(c.to_text().lines().map(|l| format!("    {l}\n")));
     }
     let value = json!({
+        "explanation": explanation,
         "verdict": g.game,
         "limit": g.limit,
         "note": g.note,
