@@ -316,7 +316,15 @@ fn non_dc_plans_only_on_request() {
         return;
     };
     let (d, p) = (d.to_str().unwrap(), p.to_str().unwrap());
-    let (code, stdout, _) = keen(&["plan", "--domain", d, "--problem", p]);
+    // Non-DC when its timelines are completed to the horizon (with open tails it is DC).
+    let (code, stdout, _) = keen(&[
+        "plan",
+        "--domain",
+        d,
+        "--problem",
+        p,
+        "--complete-timelines",
+    ]);
     assert_eq!(code, 1, "{stdout}");
     assert!(
         stdout.contains("none is dynamically controllable"),
@@ -324,14 +332,22 @@ fn non_dc_plans_only_on_request() {
     );
     // With --allow-non-dc the plan is found and judged: not DC by both routes (or the game
     // undecided), no controller, exit 1; `--only plan` stops before the judgement.
-    let (code, stdout, stderr) = plan(d, p, &["--allow-non-dc", "--format", "json"]);
+    let (code, stdout, stderr) = plan(
+        d,
+        p,
+        &["--allow-non-dc", "--complete-timelines", "--format", "json"],
+    );
     assert_eq!(code, 1, "{stdout}{stderr}");
     assert!(stderr.contains("NOT dynamically controllable"), "{stderr}");
     let v = json(&stdout);
     assert_eq!(v["native_dc"]["dynamically_controllable"], false);
     assert_ne!(v["game_dc"]["verdict"], "winning");
     assert!(v["controller"].is_null() && v["errors"].as_array().unwrap().is_empty());
-    let (code, _, stderr) = plan(d, p, &["--allow-non-dc", "--only", "plan"]);
+    let (code, _, stderr) = plan(
+        d,
+        p,
+        &["--allow-non-dc", "--complete-timelines", "--only", "plan"],
+    );
     assert_eq!(code, 0, "{stderr}");
 }
 

@@ -69,13 +69,15 @@ fn dc_rover_plans_never_break_in_1000_runs_per_nature() {
             );
             assert!(r.max <= c.plan().horizon as f64);
         }
-        // With flexibility, nature's choices move the plan's end.
+        // With flexibility, nature's choices may move the plan's end (not always: with the
+        // timelines' tails open, the last point may be one nature does not move, a
+        // window's fixed end); a quicker nature never makes it later.
         let (e, l) = (
             simulate(&c, Nature::Earliest, 1, 0),
             simulate(&c, Nature::Latest, 1, 0),
         );
         if p.flex > 0 {
-            assert!(e.max < l.max, "{p:?}: earliest {} latest {}", e.max, l.max);
+            assert!(e.max <= l.max, "{p:?}: earliest {} latest {}", e.max, l.max);
         } else {
             assert_eq!(e.max, l.max);
         }
@@ -115,8 +117,10 @@ fn satellite_non_dc_plan() -> Option<Plan> {
     let d = std::fs::read_to_string(d).unwrap();
     let p = std::fs::read_to_string(p).unwrap();
     let a = domain_lang::lower::analyze(&d, Some(&p));
+    // Non-DC when its timelines are completed to the horizon (with open tails it is DC).
     let opts = planner::search::Options {
         allow_non_dc: true,
+        complete_timelines: true,
         ..Default::default()
     };
     match planner::search::plan(

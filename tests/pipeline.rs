@@ -344,9 +344,11 @@ fn a_non_dc_plan_is_refused_by_both_routes() {
     let Some((d, p)) = non_dc_satellite_files() else {
         return;
     };
+    // Non-DC when its timelines are completed to the horizon (with open tails it is DC).
     let r = Pipeline::new(PipelineOptions {
         allow_non_dc: true,
         max_states: 20_000,
+        complete_timelines: true,
         ..quick()
     })
     .run(&d, &p)

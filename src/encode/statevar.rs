@@ -33,6 +33,9 @@ pub(crate) enum Drive<'a> {
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub(crate) enum Entry {
     /// The lane's first token starts after the origin: the automaton waits in `init` for it.
+    /// Before it lies an open head (the plan states no value there, `planner::search`'s
+    /// *Timeline coverage*): `init` checks nothing and accepts any first value; after the last
+    /// end (an open tail) the automaton is `done` and checks nothing either.
     Init,
     /// In the first token's value, its clock started with the token at time 0.
     First,
