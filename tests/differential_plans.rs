@@ -620,7 +620,13 @@ fn judge_ddl(d: &str, p: &str, tally: &mut Tally, seed: u64) -> Result<(), Strin
         Err(e) => return Err(format!("the generated DDL does not load: {e:?}")),
     };
     let problem = problem.ok_or("the generated problem is missing")?;
-    let (plan, planner_dc) = match plan(&domain, &problem, &plan_opts()) {
+    // Both coverage rules, alternately: open heads and tails (the default) and timelines
+    // completed to the horizon must be judged alike by every decider.
+    let opts = Options {
+        complete_timelines: seed % 2 == 1,
+        ..plan_opts()
+    };
+    let (plan, planner_dc) = match plan(&domain, &problem, &opts) {
         Ok(Outcome::Found { plan, dc, .. }) => (*plan, dc),
         Ok(_) => {
             tally.no_plan += 1;
