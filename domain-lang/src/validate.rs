@@ -16,7 +16,7 @@
 //! | E0415 | a gap before or between observations of an external timeline that no path of transitions can fill (successions and minimal/maximal durations; parameters aside) |
 //! | W0401 | a value cannot be reached on a timeline from the timeline's facts |
 //! | W0402 | (no problem) a value has no predecessor: it can only start a timeline |
-//! | W0403 | a value has no successor: a token of it must last until the horizon |
+//! | W0403 | a value has no successor: a token of it can only be the last of its timeline |
 //! | W0404 | a value's minimum duration exceeds the horizon |
 //! | W0405 | an uncontrollable value without upper duration bound |
 //! | W0407 | a synchronization target that no relation constrains |
@@ -143,7 +143,7 @@ impl Validator<'_> {
                         format!("value `{}` has no successor", v.name),
                         value_span(v),
                     )
-                    .with_label("a token of this value must last until the horizon"),
+                    .with_label("a token of this value can only be the last of its timeline"),
                 );
             }
             let siblings = self.dom.component_types[v.component_type].values.len();
