@@ -62,7 +62,10 @@ fn a_dc_plan_is_found_in_both_modes() {
     let (d, p) = load(DOMAIN, &PROBLEM.replace("[0, 8]", "[0, 15]"));
     for allow in [false, true] {
         assert!(
-            matches!(plan(&d, &p, &opts(allow)), Ok(Outcome::Found { dc: true, .. })),
+            matches!(
+                plan(&d, &p, &opts(allow)),
+                Ok(Outcome::Found { dc: true, .. })
+            ),
             "allow_non_dc {allow}"
         );
     }
