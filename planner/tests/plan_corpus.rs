@@ -7,6 +7,7 @@ use std::path::Path;
 use std::time::Duration;
 
 use planner::search::{plan, Options, Outcome, PlanningError};
+use planner::temporal::Semantics;
 use planner::validate::validate;
 
 fn run(ddl: &Path, pdl: &Path) -> Result<Outcome, PlanningError> {
@@ -23,6 +24,22 @@ fn run_opts(
     allow_non_dc: bool,
     complete_timelines: bool,
 ) -> Result<Outcome, PlanningError> {
+    run_in(
+        ddl,
+        pdl,
+        allow_non_dc,
+        complete_timelines,
+        Semantics::Standard,
+    )
+}
+
+fn run_in(
+    ddl: &Path,
+    pdl: &Path,
+    allow_non_dc: bool,
+    complete_timelines: bool,
+    semantics: Semantics,
+) -> Result<Outcome, PlanningError> {
     let d = std::fs::read_to_string(ddl).unwrap();
     let p = std::fs::read_to_string(pdl).unwrap();
     let (domain, problem) =
@@ -32,6 +49,7 @@ fn run_opts(
         time_limit: Some(Duration::from_secs(5)),
         allow_non_dc,
         complete_timelines,
+        semantics,
         ..Options::default()
     };
     let out = plan(&domain, &problem, &opts)?;
@@ -58,34 +76,57 @@ fn summary(o: &Result<Outcome, PlanningError>) -> String {
 fn corpus_problems() {
     let Some(dir) = common::corpus() else { return };
     let dir = dir.join("ddl3");
+    // GOAC's `trex_external` activities are nature's (docs/ddl3.md §5), and its rules end a
+    // mission token exactly when an activity ends (`CONTAINS [0, +INF] [0, 0]`): DC only when
+    // the controller may react at the instant (the paper's UPPAAL-TIGA semantics).
+    use Semantics::{InstantaneousReaction as Inst, Standard as Std};
     let cases = [
-        ("goac__goac.ddl", "goac__goac-1g-1wind.pdl", "found dc=true"),
-        ("goac__goac.ddl", "goac__goac-2g-1wind.pdl", "found dc=true"),
-        // Every value of the window timeline is uncontrollable: nature may end its last token
-        // before the horizon, so no plan of g1 is DC (consistent ones exist, see below).
+        (
+            "goac__goac.ddl",
+            "goac__goac-1g-1wind.pdl",
+            Inst,
+            "found dc=true",
+        ),
+        (
+            "goac__goac.ddl",
+            "goac__goac-2g-1wind.pdl",
+            Inst,
+            "found dc=true",
+        ),
+        (
+            "goac__goac.ddl",
+            "goac__goac-1g-1wind.pdl",
+            Std,
+            "exhausted non_dc=true",
+        ),
+        // With open tails (PLATINUm's rule) the window timeline's last token binds nothing,
+        // so g1 has a DC plan; completed timelines do not (satellite_non_dc_plans_on_request).
         (
             "satellite__dc__satellite_u10.ddl",
             "satellite__dc__satellite_u10_g1.pdl",
-            "exhausted non_dc=true",
+            Std,
+            "found dc=true",
         ),
         (
             "europa-rover__europa-rover-2task.ddl",
             "europa-rover__europa-rover-2task.pdl",
+            Std,
             "found dc=true",
         ),
         (
             "AIJ_EXP_FbT__AIJ_EXP_T10_S20_U10.ddl",
             "AIJ_EXP_FbT__AIJ_EXP_T10_S20_U10.pdl",
+            Std,
             "found dc=true",
         ),
     ];
     let mut report = Vec::new();
-    for (d, p, _) in cases {
-        let o = run(&dir.join(d), &dir.join(p));
-        report.push(format!("{p}: {}", summary(&o)));
+    for (d, p, semantics, _) in cases {
+        let o = run_in(&dir.join(d), &dir.join(p), false, false, semantics);
+        report.push(format!("{p} ({}): {}", semantics.name(), summary(&o)));
     }
     eprintln!("{}", report.join("\n"));
-    for ((_, p, want), got) in cases.iter().zip(&report) {
+    for ((_, p, _, want), got) in cases.iter().zip(&report) {
         assert!(got.contains(want), "{p}: expected {want}, got {got}");
     }
 }

@@ -31,7 +31,8 @@
 //!   observations as contiguous (its `ObservationBehaviorCheckingResolver` rejects a gap
 //!   between two of them as an incomplete behaviour);
 //! - else the gap is nature's: *fillers* along a path of the timeline's transitions (shortest
-//!   first, interior values distinct, at most [`Options::max_gap_path`]). Every filler but the
+//!   first, interior values distinct, at most [`Options::max_gap_path`] unless no path is
+//!   that short, then the shortest). Every filler but the
 //!   last ends by a link from its start over its value's duration (which must be bounded); the
 //!   last one, whose end is `s_k`, by a link from the origin over exactly `S_k`, which requires
 //!   its duration implied (every point of `S_k` at least its value's least and at most its
@@ -119,8 +120,8 @@
 //!    below);
 //! 3. *gap completion*, timelines in domain order, left to right: join two consecutive tokens
 //!    directly when the succession is allowed, else through a path of the successor graph
-//!    (shortest first, interior values distinct, at most [`Options::max_gap_path`] fillers),
-//!    with the transitions' parameter constraints. With [`Options::complete_timelines`], the
+//!    (shortest first, interior values distinct, at most [`Options::max_gap_path`] fillers, or
+//!    the shortest paths when none is that short), with the transitions' parameter constraints. With [`Options::complete_timelines`], the
 //!    first token is also tied to the origin and the last one made to end at or after the
 //!    horizon the same way (a timeline covers the whole horizon, and nature is never cut short
 //!    by it), and an empty timeline gets a path of its own; by default the head and tail are
@@ -132,8 +133,8 @@
 //!
 //! The search space is finite (fillers are bounded, every token takes time or is bounded by the
 //! horizon's consistency), so exhausting it proves that no plan exists *in this space*. Outside
-//! it are plans that need: gap fillers repeating a value or longer than
-//! [`Options::max_gap_path`]; a filler that triggers a synchronization when the gap has another
+//! it are plans that need: gap fillers repeating a value, or longer than
+//! [`Options::max_gap_path`] when a path that short exists (else longer than the shortest); a filler that triggers a synchronization when the gap has another
 //! completion; a token inserted inside an already completed gap. Search is deterministic: seed 0 keeps the heuristic order, any other seed
 //! shuffles the order of equally ranked branches with a ChaCha generator.
 
@@ -176,7 +177,7 @@ pub struct Options {
     pub node_limit: Option<u64>,
     /// Return the first consistent plan even when it is not dynamically controllable.
     pub allow_non_dc: bool,
-    /// Most filler tokens in one gap.
+    /// Most filler tokens in one gap, unless no path is that short: then the shortest paths.
     pub max_gap_path: usize,
     /// The DC semantics of the candidate check at the leaves: a plan that is DC only when the
     /// controller may react at the instant of an observation is a plan under
@@ -1468,8 +1469,12 @@ impl Search<'_> {
         None
     }
 
-    /// Interior value paths (shortest first, distinct interior values) of length 0..=max from
-    /// `from` to `to` (`None`: any value at that end).
+    /// Interior value paths (shortest first, distinct interior values) of length
+    /// 0..=[`Options::max_gap_path`] from `from` to `to` (`None`: any value at that end); when
+    /// there is none that short, the shortest ones there are (PLATINUm's gap completion of
+    /// 2016-17, `StateVariable.getPaths`, took every acyclic path whatever its length, and its
+    /// assembly domains need eleven fillers between `Set` and `CoverPlacement`; longer paths
+    /// than the shortest would multiply the branches of every gap without such a need).
     fn paths(
         &self,
         tl: TimelineId,
@@ -1488,7 +1493,10 @@ impl Search<'_> {
         let allowed = |a: Option<ValueId>, b: ValueId| a.is_none_or(|a| succ(a).contains(&b));
         let mut out = Vec::new();
         let mut frontier: Vec<Vec<ValueId>> = vec![Vec::new()];
-        for len in 0..=self.opts.max_gap_path {
+        for len in 0..=values.len() {
+            if (len > self.opts.max_gap_path && !out.is_empty()) || frontier.is_empty() {
+                break;
+            }
             for path in &frontier {
                 let last = path.last().copied().or(from);
                 let ends_ok = match to {
