@@ -360,6 +360,16 @@ fn a_non_dc_plan_is_refused_by_both_routes() {
     assert_eq!((g.verdict, g.agrees), (Verdict::Losing, Some(true)));
     assert!(r.errors.is_empty() && r.controller.is_none());
     assert!(render_text(&r).contains("conflict cycle (value"));
+    // The conflict in the domain's terms, in the JSON report as in the text one.
+    let e = n.explanation.as_ref().expect("the conflict explained");
+    assert_eq!(i128::from(e.value), n.conflict.as_ref().unwrap().value);
+    assert_eq!(e.steps.len(), n.conflict.as_ref().unwrap().edges.len());
+    let json = r.to_json();
+    assert!(
+        json["native_dc"]["explanation"]["steps"].is_array(),
+        "{json}"
+    );
+    assert!(render_text(&r).contains(&e.to_text()));
 }
 
 #[test]

@@ -404,6 +404,8 @@ pub struct NativeDcRecord {
     pub derived_edges: usize,
     /// Why not DC: a semi-reducible negative cycle of original links.
     pub conflict: Option<Conflict>,
+    /// The same conflict in the domain's terms (tokens, what made each link, domain units).
+    pub explanation: Option<crate::explain::NativeExplanation>,
 }
 
 /// The game DC check.
@@ -1006,6 +1008,7 @@ fn native_stage(run: &mut Run<'_>, plan: &Plan) -> Result<bool, u8> {
             semantics,
             derived_edges: 0,
             conflict: None,
+            explanation: None,
         },
         Some(net) => match temporal::check_with(net, Algorithm::Rul, semantics) {
             Ok(v) => NativeDcRecord {
@@ -1014,6 +1017,10 @@ fn native_stage(run: &mut Run<'_>, plan: &Plan) -> Result<bool, u8> {
                 algorithm: Algorithm::Rul,
                 semantics,
                 derived_edges: v.derived_edges,
+                explanation: v
+                    .conflict
+                    .as_ref()
+                    .map(|c| crate::explain::NativeExplanation::new(plan, c, semantics)),
                 conflict: v.conflict,
             },
             Err(e) => {

@@ -211,8 +211,8 @@ pub fn render_text(r: &PipelineReport) -> String {
         .and_then(|n| n.conflict.as_ref().map(|c| (n, c)))
         .filter(|_| r.exit_code != exit::OK)
     {
-        if let Some(p) = r.found_plan() {
-            s.push_str(&crate::explain::NativeExplanation::new(p, c, n.semantics).to_text());
+        if let Some(e) = &n.explanation {
+            s.push_str(&e.to_text());
         }
         let _ = writeln!(s, "conflict cycle (value {}):", c.value);
         for e in &c.edges {
