@@ -166,7 +166,7 @@ impl Compiler {
     /// Evaluates an expression that must be known at compile time.
     fn const_eval(&self, e: &Expr) -> Result<i64, ModelError> {
         let c = self.int_expr_raw(e)?;
-        if depends_on_state(&c) {
+        if c.depends_on_state() {
             return Err(invalid(
                 &self.context,
                 format!("`{e}` is not a compile-time constant"),
@@ -276,24 +276,28 @@ impl Compiler {
     ) -> Result<Option<Vec<i64>>, ModelError> {
         let Some(init) = init else { return Ok(None) };
         let mut out = Vec::new();
-        self.flatten_init(init, dims, &mut out)?;
+        self.flatten_init(init, dims, &mut out, Self::const_eval)?;
         Ok(Some(out))
     }
 
-    fn flatten_init(
+    /// Flattens an initialiser of the shape `dims` into `out`, in row-major order, turning each
+    /// element expression into a value with `leaf` (global initialisers are constants, local
+    /// ones are compiled expressions).
+    fn flatten_init<T>(
         &self,
         init: &Init,
         dims: &[u32],
-        out: &mut Vec<i64>,
+        out: &mut Vec<T>,
+        leaf: fn(&Self, &Expr) -> Result<T, ModelError>,
     ) -> Result<(), ModelError> {
         match (init, dims.split_first()) {
             (Init::Expr(e), None) => {
-                out.push(self.const_eval(e)?);
+                out.push(leaf(self, e)?);
                 Ok(())
             }
             (Init::List(items), Some((d, rest))) if items.len() == *d as usize => {
                 for i in items {
-                    self.flatten_init(i, rest, out)?;
+                    self.flatten_init(i, rest, out, leaf)?;
                 }
                 Ok(())
             }
@@ -697,7 +701,7 @@ impl Compiler {
                 let n: usize = dims.iter().map(|d| *d as usize).product();
                 let mut values: Vec<CExpr> = Vec::with_capacity(n);
                 match init {
-                    Some(i) => self.init_exprs(i, &dims, &mut values)?,
+                    Some(i) => self.flatten_init(i, &dims, &mut values, Self::int_expr)?,
                     None => {
                         let default = if lo > 0 || hi < 0 { lo } else { 0 };
                         values.resize(n, CExpr::Const(default));
@@ -798,31 +802,6 @@ impl Compiler {
             Stmt::Empty => {}
         }
         Ok(())
-    }
-
-    /// The element expressions of a local initialiser, in order.
-    fn init_exprs(
-        &self,
-        init: &Init,
-        dims: &[u32],
-        out: &mut Vec<CExpr>,
-    ) -> Result<(), ModelError> {
-        match (init, dims.split_first()) {
-            (Init::Expr(e), None) => {
-                out.push(self.int_expr(e)?);
-                Ok(())
-            }
-            (Init::List(items), Some((d, rest))) if items.len() == *d as usize => {
-                for i in items {
-                    self.init_exprs(i, rest, out)?;
-                }
-                Ok(())
-            }
-            _ => Err(invalid(
-                &self.context,
-                "initialiser does not match the declared shape",
-            )),
-        }
     }
 
     /// An assignable place (`x`, `a[i]`, a local, a reference) for an assignment.
@@ -1827,24 +1806,6 @@ fn assign_binop(op: AssignOp) -> Option<BinOp> {
         AssignOp::Shl => BinOp::Shl,
         AssignOp::Shr => BinOp::Shr,
     })
-}
-
-fn depends_on_state(e: &CExpr) -> bool {
-    match e {
-        CExpr::Const(_) => false,
-        CExpr::Local(_)
-        | CExpr::LocalElem { .. }
-        | CExpr::Ref(_)
-        | CExpr::RefElem { .. }
-        | CExpr::Call(..)
-        | CExpr::Assign { .. }
-        | CExpr::IncDec { .. } => true,
-        CExpr::Var(_) | CExpr::Elem { .. } | CExpr::AtLoc(..) => true,
-        CExpr::Table { idx, .. } => idx.iter().any(depends_on_state),
-        CExpr::Unary(_, a) => depends_on_state(a),
-        CExpr::Binary(_, a, b) => depends_on_state(a) || depends_on_state(b),
-        CExpr::Cond(a, b, c) => depends_on_state(a) || depends_on_state(b) || depends_on_state(c),
-    }
 }
 
 impl Compiler {

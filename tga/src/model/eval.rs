@@ -534,7 +534,7 @@ impl CExpr {
 
     #[inline(never)]
     fn into_const_if_independent(self) -> CExpr {
-        if self.is_state_independent() {
+        if !self.depends_on_state() {
             if let Ok(v) = self.eval(&[], &[]) {
                 return CExpr::Const(v);
             }
@@ -542,22 +542,25 @@ impl CExpr {
         self
     }
 
-    fn is_state_independent(&self) -> bool {
+    /// Whether the value can change with the state: a variable, a location, a local of a
+    /// running function or anything with an effect. What does not depends only on constants
+    /// and can be evaluated (or folded) without a state.
+    pub(crate) fn depends_on_state(&self) -> bool {
         match self {
-            CExpr::Const(_) => true,
-            CExpr::Var(_) | CExpr::Elem { .. } | CExpr::AtLoc(..) => false,
+            CExpr::Const(_) => false,
+            CExpr::Var(_) | CExpr::Elem { .. } | CExpr::AtLoc(..) => true,
             CExpr::Local(_)
             | CExpr::LocalElem { .. }
             | CExpr::Ref(_)
             | CExpr::RefElem { .. }
             | CExpr::Call(..)
             | CExpr::Assign { .. }
-            | CExpr::IncDec { .. } => false,
-            CExpr::Table { idx, .. } => idx.iter().all(|e| e.as_const().is_some()),
-            CExpr::Unary(_, e) => e.as_const().is_some(),
-            CExpr::Binary(_, l, r) => l.as_const().is_some() && r.as_const().is_some(),
-            CExpr::Cond(c, a, b) => {
-                c.as_const().is_some() && a.as_const().is_some() && b.as_const().is_some()
+            | CExpr::IncDec { .. } => true,
+            CExpr::Table { idx, .. } => idx.iter().any(CExpr::depends_on_state),
+            CExpr::Unary(_, a) => a.depends_on_state(),
+            CExpr::Binary(_, a, b) => a.depends_on_state() || b.depends_on_state(),
+            CExpr::Cond(a, b, c) => {
+                a.depends_on_state() || b.depends_on_state() || c.depends_on_state()
             }
         }
     }
