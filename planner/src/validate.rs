@@ -1109,6 +1109,19 @@ impl Checker<'_> {
         }
     }
 
+    /// A problem window (absolute time) as a distance from the origin time point (the network
+    /// is relative to the plan origin).
+    fn relative_to_origin(&self, i: Interval) -> Interval {
+        let sh = |b: Bound| match b {
+            Bound::Finite(v) => Bound::Finite(v - self.plan.origin),
+            other => other,
+        };
+        Interval {
+            lb: sh(i.lb),
+            ub: sh(i.ub),
+        }
+    }
+
     fn assign_problem(
         &self,
         ptoks: &[ProblemTokenId],
@@ -1136,30 +1149,22 @@ impl Checker<'_> {
             }
             let t = self.tok(c);
             let o = TimePointId::ORIGIN;
-            let origin_shift = |i: Interval| -> Interval {
-                // Windows are absolute; the network is relative to the plan origin.
-                let sh = |b: Bound| match b {
-                    Bound::Finite(v) => Bound::Finite(v - self.plan.origin),
-                    other => other,
-                };
-                Interval {
-                    lb: sh(i.lb),
-                    ub: sh(i.ub),
-                }
-            };
             let observation = pt.kind == m::TokenKind::Observation;
             let windows_ok = if observation {
                 self.states_observation(
                     t,
-                    origin_shift(pt.window.start),
-                    origin_shift(pt.window.end),
+                    self.relative_to_origin(pt.window.start),
+                    self.relative_to_origin(pt.window.end),
                     self.domain.values[pt.value]
                         .duration
                         .intersect(&pt.window.duration),
                 )
             } else {
-                self.dist.entails(o, t.start, origin_shift(pt.window.start))
-                    && self.dist.entails(o, t.end, origin_shift(pt.window.end))
+                self.dist
+                    .entails(o, t.start, self.relative_to_origin(pt.window.start))
+                    && self
+                        .dist
+                        .entails(o, t.end, self.relative_to_origin(pt.window.end))
                     && self.dist.entails(t.start, t.end, pt.window.duration)
             };
             if !windows_ok {
@@ -1295,16 +1300,6 @@ impl Checker<'_> {
     fn external_timelines(&mut self) {
         let d = self.domain;
         let origin = TimePointId::ORIGIN;
-        let shift = |i: Interval| -> Interval {
-            let sh = |b: Bound| match b {
-                Bound::Finite(v) => Bound::Finite(v - self.plan.origin),
-                other => other,
-            };
-            Interval {
-                lb: sh(i.lb),
-                ub: sh(i.ub),
-            }
-        };
         let mut found = Vec::new();
         for (ti, tl) in self.plan.timelines.iter().enumerate() {
             let (true, Some(dtl)) = (tl.external, self.tl_of[ti]) else {
@@ -1390,7 +1385,7 @@ impl Checker<'_> {
                                 && pt.timeline == dtl
                                 && Some(&pt.label) == t.label.as_ref()
                         })
-                        .map(|pt| shift(pt.window.start));
+                        .map(|pt| self.relative_to_origin(pt.window.start));
                     if let (0, Some(w)) = (k, declared_start) {
                         if w != Interval::ZERO {
                             found.push((
@@ -1421,7 +1416,7 @@ impl Checker<'_> {
                 });
                 let ok = match next_declared {
                     Some(pt) => {
-                        let w = shift(pt.window.start);
+                        let w = self.relative_to_origin(pt.window.start);
                         let from = self.nature_range(t.start);
                         link.activation == origin
                             && link.bounds == w
@@ -1445,7 +1440,7 @@ impl Checker<'_> {
                                     "from the origin over `{}`'s declared start window {}, \
                                      every point of it within {} of every start of the filler",
                                     pt.label,
-                                    PlanInterval(shift(pt.window.start)),
+                                    PlanInterval(self.relative_to_origin(pt.window.start)),
                                     PlanInterval(dur)
                                 ),
                                 None => format!(
