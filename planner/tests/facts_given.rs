@@ -2,22 +2,17 @@
 //! to a fact), and, on uncontrollable values, nature's promise rather than the controller's
 //! obligation (search module docs, *Facts*). The validator checks the same rules on its own.
 
+mod common;
+
+use common::{link_to, link_to_mut, load_text as load, plan_found};
 use domain_lang::model::{Domain, Problem};
 use planner::plan::{Plan, TimePointId, TokenRole};
 use planner::search::{plan, Options, Outcome};
 use planner::time::Interval;
 use planner::validate::validate;
 
-fn load(ddl: &str, pdl: &str) -> (Domain, Problem) {
-    let (d, p) = domain_lang::lower::load(ddl, Some(pdl)).expect("the model loads");
-    (d, p.expect("a problem"))
-}
-
 fn found(d: &Domain, p: &Problem) -> (Plan, bool) {
-    match plan(d, p, &Options::default()) {
-        Ok(Outcome::Found { plan, dc, .. }) => (*plan, dc),
-        other => panic!("expected a plan, got {other:?}"),
-    }
+    plan_found(d, p, &Options::default())
 }
 
 /// A camera whose `Shoot` needs the lamp `On` during it; the problems keep the lamp `Off`
@@ -77,10 +72,7 @@ fn the_validator_rejects_a_planned_token_passed_off_as_a_fact() {
         complete_timelines: true,
         ..Options::default()
     };
-    let Ok(Outcome::Found { plan, .. }) = plan(&d, &p, &opts) else {
-        panic!("the lamp problem has a plan")
-    };
-    let mut plan = *plan;
+    let (mut plan, _) = plan_found(&d, &p, &opts);
     // The camera's `Idle` after the fact is planned; make it a second `Shoot` "fact".
     let tl = plan
         .timelines
@@ -123,12 +115,7 @@ fn a_narrow_window_on_an_uncontrollable_fact_is_natures_promise() {
     let r = validate(&d, &p, &plan);
     assert!(r.is_valid(), "{r}");
     let vis = plan.tokens().find(|t| t.value == "_Visible").unwrap();
-    let link = plan
-        .network
-        .contingents
-        .iter()
-        .find(|l| l.contingent == vis.end)
-        .unwrap();
+    let link = link_to(&plan, vis.end);
     assert_eq!(
         (link.activation, link.bounds),
         (TimePointId::ORIGIN, Interval::finite(90, 95))
@@ -153,12 +140,7 @@ fn a_wide_window_on_an_uncontrollable_fact_keeps_the_duration_link() {
     assert!(dc);
     assert!(validate(&d, &p, &plan).is_valid());
     let vis = plan.tokens().find(|t| t.value == "_Visible").unwrap();
-    let link = plan
-        .network
-        .contingents
-        .iter()
-        .find(|l| l.contingent == vis.end)
-        .unwrap();
+    let link = link_to(&plan, vis.end);
     assert_eq!(
         (link.activation, link.bounds),
         (vis.start, Interval::finite(40, 45))
@@ -176,13 +158,7 @@ fn the_validator_rejects_a_narrowed_promise() {
         .find(|t| t.value == "_Visible")
         .unwrap()
         .clone();
-    let link = plan
-        .network
-        .contingents
-        .iter_mut()
-        .find(|l| l.contingent == vis.end)
-        .unwrap();
-    link.bounds = Interval::finite(92, 93);
+    link_to_mut(&mut plan, vis.end).bounds = Interval::finite(92, 93);
     plan.refresh_windows().unwrap();
     let r = validate(&d, &p, &plan);
     assert!(!r.is_valid(), "{r}");

@@ -5,19 +5,12 @@
 
 mod common;
 
-use common::observation_model;
-use domain_lang::model::{Domain, ParamValue, Problem};
+use common::{found, link_to, link_to_mut, observation_model};
+use domain_lang::model::ParamValue;
 use planner::plan::{Plan, TimePointId};
 use planner::search::{plan, Options, Outcome, PlanningError};
 use planner::time::Interval;
 use planner::validate::validate;
-
-fn found(d: &Domain, p: &Problem) -> Plan {
-    match plan(d, p, &Options::default()) {
-        Ok(Outcome::Found { plan, .. }) => *plan,
-        other => panic!("expected a plan, got {other:?}"),
-    }
-}
 
 /// Nature's range of `x` (relative to the origin) from the contingent links alone.
 fn natures(plan: &Plan, x: TimePointId) -> Interval {
@@ -48,12 +41,7 @@ fn observation_durations(plan: &Plan) -> Vec<(String, Interval)> {
     let mut out = Vec::new();
     for tl in plan.timelines.iter().filter(|t| t.external) {
         for t in &tl.tokens {
-            let link = plan
-                .network
-                .contingents
-                .iter()
-                .find(|l| l.contingent == t.end)
-                .expect("an observation ends at a contingent point");
+            let link = link_to(plan, t.end);
             let dur = if link.activation == t.start {
                 link.bounds
             } else {
@@ -133,12 +121,7 @@ fn visible_link(ddl: &str, pdl: &str) -> (TimePointId, Interval, TimePointId) {
     let plan = found(&d, &p);
     assert!(validate(&d, &p, &plan).is_valid());
     let v1 = plan.tokens().find(|t| t.value == "Visible").unwrap();
-    let link = plan
-        .network
-        .contingents
-        .iter()
-        .find(|l| l.contingent == v1.end)
-        .unwrap();
+    let link = link_to(&plan, v1.end);
     (link.activation, link.bounds, v1.start)
 }
 
@@ -154,12 +137,7 @@ fn the_validator_rejects_a_network_that_drops_an_observations_duration() {
         .find(|t| t.value == "Visible")
         .unwrap()
         .clone();
-    let link = plan
-        .network
-        .contingents
-        .iter_mut()
-        .find(|l| l.contingent == v1.end)
-        .unwrap();
+    let link = link_to_mut(&mut plan, v1.end);
     link.activation = TimePointId::ORIGIN;
     link.bounds = Interval::finite(8, 12);
     let r = validate(&d, &p, &plan);

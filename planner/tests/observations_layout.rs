@@ -3,6 +3,9 @@
 //! exact contingent link (issue 14, section 1; search module docs, *Observations*). The
 //! validator checks the same rules on its own.
 
+mod common;
+
+use common::{found, link_to, link_to_mut, load_text};
 use domain_lang::model::{Domain, Problem};
 use planner::plan::{Plan, TimePointId, TokenRole};
 use planner::search::{plan, Options, Outcome, PlanningError};
@@ -22,8 +25,7 @@ fn load(ddl: &str, body: &str) -> (Domain, Problem) {
     let pdl = format!(
         "PROBLEM P (DOMAIN EXT) {{ c0 <fact> Cam.c.Idle() AT [0, 0] [1, +INF] [1, +INF]; {body} }}"
     );
-    let (d, p) = domain_lang::lower::load(ddl, Some(&pdl)).expect("the model loads");
-    (d, p.expect("a problem"))
+    load_text(ddl, &pdl)
 }
 
 /// A layout the front end refuses (`keen check` reports it) still reaches the planner from a
@@ -37,13 +39,6 @@ fn load_moved(ddl: &str, body: &str, label: &str, start: Interval) -> (Domain, P
         .unwrap();
     p.tokens[id].window.start = start;
     (d, p)
-}
-
-fn found(d: &Domain, p: &Problem) -> Plan {
-    match plan(d, p, &Options::default()) {
-        Ok(Outcome::Found { plan, .. }) => *plan,
-        other => panic!("expected a plan, got {other:?}"),
-    }
 }
 
 fn layout_error(d: &Domain, p: &Problem) -> (String, Option<String>, String) {
@@ -61,12 +56,7 @@ fn window_tokens(plan: &Plan) -> Vec<(String, Option<String>, bool, Interval)> {
         .iter()
         .map(|t| {
             assert_eq!(t.role, TokenRole::Observation);
-            let l = plan
-                .network
-                .contingents
-                .iter()
-                .find(|l| l.contingent == t.end)
-                .expect("nature's end is contingent");
+            let l = link_to(plan, t.end);
             assert!(l.activation == TimePointId::ORIGIN || l.activation == t.start);
             (
                 t.value.clone(),
@@ -205,13 +195,7 @@ fn the_validator_rejects_a_filler_that_narrows_natures_promise() {
         .find(|t| t.role == TokenRole::Observation && t.label.is_none())
         .unwrap()
         .clone();
-    let link = plan
-        .network
-        .contingents
-        .iter_mut()
-        .find(|l| l.contingent == filler.end)
-        .unwrap();
-    link.bounds = Interval::finite(42, 42);
+    link_to_mut(&mut plan, filler.end).bounds = Interval::finite(42, 42);
     plan.refresh_windows().unwrap();
     let r = validate(&d, &p, &plan);
     assert!(!r.is_valid(), "{r}");

@@ -3,6 +3,9 @@
 //! `Options::complete_timelines` keeps keen's former rule (every planned timeline runs from the
 //! origin to the horizon). The plan records the rule and the validator checks the one recorded.
 
+mod common;
+
+use common::{load_text, plan_found};
 use domain_lang::model::{Domain, Problem};
 use planner::plan::{Plan, TokenRole};
 use planner::search::{plan, Options, Outcome};
@@ -39,26 +42,25 @@ const PROBLEM: &str = "PROBLEM COVP (DOMAIN COV) {
 }";
 
 fn load() -> (Domain, Problem) {
-    let (d, p) = domain_lang::lower::load(DOMAIN, Some(PROBLEM)).unwrap();
-    (d, p.unwrap())
+    load_text(DOMAIN, PROBLEM)
 }
 
 fn run(d: &Domain, p: &Problem, complete_timelines: bool) -> Outcome {
-    let opts = Options {
-        complete_timelines,
-        ..Options::default()
-    };
-    plan(d, p, &opts).unwrap()
+    plan(d, p, &options(complete_timelines)).unwrap()
 }
 
-fn found(o: Outcome) -> Plan {
-    match o {
-        Outcome::Found { plan, dc, .. } => {
-            assert!(dc, "the plan is dynamically controllable");
-            *plan
-        }
-        other => panic!("expected a plan, got {other:?}"),
+fn options(complete_timelines: bool) -> Options {
+    Options {
+        complete_timelines,
+        ..Options::default()
     }
+}
+
+/// The DC plan found under the coverage rule asked for.
+fn found(d: &Domain, p: &Problem, complete_timelines: bool) -> Plan {
+    let (plan, dc) = plan_found(d, p, &options(complete_timelines));
+    assert!(dc, "the plan is dynamically controllable");
+    plan
 }
 
 fn timeline<'a>(plan: &'a Plan, name: &str) -> &'a planner::plan::Timeline {
@@ -72,7 +74,7 @@ fn open_heads_and_tails_plan_what_coverage_cannot() {
         matches!(run(&d, &p, true), Outcome::Exhausted { .. }),
         "under complete coverage the last Earth must reach the horizon, past the Int at 70"
     );
-    let plan = found(run(&d, &p, false));
+    let plan = found(&d, &p, false);
     let r = validate(&d, &p, &plan);
     assert!(r.is_valid(), "{r}");
     assert!(!plan.complete_timelines);
@@ -88,7 +90,7 @@ fn open_heads_and_tails_plan_what_coverage_cannot() {
 #[test]
 fn a_timeline_nothing_names_stays_empty_unless_completion_is_asked() {
     let (d, p) = load();
-    let plan = found(run(&d, &p, false));
+    let plan = found(&d, &p, false);
     assert!(timeline(&plan, "cam").tokens.is_empty());
     // Without the goal and the rule, complete coverage can fill every timeline: it does, from
     // the origin to the horizon; the open rule leaves the timelines nothing names empty.
@@ -104,14 +106,14 @@ fn a_timeline_nothing_names_stays_empty_unless_completion_is_asked() {
     assert!(!d2.contains("SYNCHRONIZE"));
     let (d2, p2) = domain_lang::lower::load(&d2, Some(&p2)).unwrap();
     let p2 = p2.unwrap();
-    let strict = found(run(&d2, &p2, true));
+    let strict = found(&d2, &p2, true);
     assert!(strict.complete_timelines);
     let cam = timeline(&strict, "cam");
     assert!(!cam.tokens.is_empty());
     assert_eq!(cam.tokens[0].start_window, Interval::finite(0, 0));
     let r = validate(&d2, &p2, &strict);
     assert!(r.is_valid(), "{r}");
-    let open = found(run(&d2, &p2, false));
+    let open = found(&d2, &p2, false);
     assert!(timeline(&open, "cam").tokens.is_empty());
     assert!(timeline(&open, "pointing").tokens.is_empty());
     let r = validate(&d2, &p2, &open);
@@ -121,7 +123,7 @@ fn a_timeline_nothing_names_stays_empty_unless_completion_is_asked() {
 #[test]
 fn the_validator_checks_the_rule_the_plan_records() {
     let (d, p) = load();
-    let mut plan = found(run(&d, &p, false));
+    let mut plan = found(&d, &p, false);
     plan.complete_timelines = true;
     let r = validate(&d, &p, &plan);
     let kinds: Vec<_> = r.violations.iter().map(|v| v.kind).collect();
@@ -137,7 +139,7 @@ fn the_validator_checks_the_rule_the_plan_records() {
 #[test]
 fn the_rule_is_in_the_json_and_absent_means_complete() {
     let (d, p) = load();
-    let open = found(run(&d, &p, false));
+    let open = found(&d, &p, false);
     let json = open.to_json();
     assert!(json.contains("\"complete_timelines\": false"), "{json}");
     assert_eq!(Plan::from_json(&json).unwrap(), open);
@@ -152,7 +154,7 @@ fn the_rule_is_in_the_json_and_absent_means_complete() {
 #[test]
 fn an_open_tail_still_ends_inside_the_horizon() {
     let (d, p) = load();
-    let mut plan = found(run(&d, &p, false));
+    let mut plan = found(&d, &p, false);
     // Free the pointing Earth's end from everything that bounds it from above: the DURING
     // rule and the horizon link. The validator must see it may end after the horizon.
     let end = timeline(&plan, "pointing").tokens[0].end;
