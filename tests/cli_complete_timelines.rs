@@ -114,17 +114,13 @@ fn a_contingent_last_end_is_judged_the_same_by_both_routes() {
 }
 
 fn keen(args: &[&str]) -> (i32, String) {
-    let out = support::keen(args);
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-    )
+    let (code, stdout, _) = support::keen_text(args);
+    (code, stdout)
 }
 
 #[test]
 fn complete_timelines_on_request_and_in_the_plan_file() {
-    let dir = std::env::temp_dir().join(format!("keen-cli-cov-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = support::fresh_dir("cli_complete_timelines");
     let (ddl, pdl, out) = (
         dir.join("cov.ddl"),
         dir.join("cov.pdl"),

@@ -10,47 +10,10 @@ use std::io::Write;
 use std::path::PathBuf;
 use std::process::{Command, Stdio};
 
-fn keen(args: &[&str]) -> (i32, String, String) {
-    let out = support::keen(args);
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
-}
+use support::keen_text as keen;
 
-/// A directory of its own for each call: the tests run in parallel.
-fn fresh_dir() -> PathBuf {
-    static N: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
-    let n = N.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
-    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join(format!("cli_semantics/{n}"));
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
-}
-
-/// Domain, problem and a consistent plan (not DC in the standard semantics) as paths, and
-/// the directory they are in.
 fn at_the_instant() -> (String, String, String, PathBuf) {
-    let dir = fresh_dir();
-    let (domain, problem) = keen::exec::drill_radio_texts((0, 0), 1);
-    let (d, p, plan) = (dir.join("d.ddl"), dir.join("p.pdl"), dir.join("plan.json"));
-    std::fs::write(&d, domain).unwrap();
-    std::fs::write(&p, problem).unwrap();
-    let s = |p: &PathBuf| p.display().to_string();
-    let (code, _, stderr) = keen(&[
-        "plan",
-        "--domain",
-        &s(&d),
-        "--problem",
-        &s(&p),
-        "--only",
-        "plan",
-        "--allow-non-dc",
-        "--out",
-        &s(&plan),
-    ]);
-    assert_eq!(code, 0, "{stderr}");
-    (s(&d), s(&p), s(&plan), dir)
+    support::drill_radio_at_the_instant("cli_semantics")
 }
 
 fn synthesize(kind: &str, semantics: &str) -> (i32, String, String, String) {

@@ -5,6 +5,8 @@ mod support;
 
 use std::path::PathBuf;
 
+use support::keen_text as keen;
+
 /// The drill/radio instance of `keen::exec::drill_radio_plan` with the radio starting at the
 /// very instant a drilling ends: not DC in the standard semantics (the controller reacts
 /// strictly after an observation), DC when reactions may be instantaneous.
@@ -12,45 +14,10 @@ fn texts() -> (String, String) {
     keen::exec::drill_radio_texts((0, 0), 1)
 }
 
-fn keen(args: &[&str]) -> (i32, String, String) {
-    let out = support::keen(args);
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
-}
-
-/// A directory of its own for each call: the tests run in parallel.
-fn fresh_dir() -> PathBuf {
-    static N: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
-    let n = N.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
-    PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join(format!("cli_verify/{n}"))
-}
-
 /// Domain, problem and a (non-DC) plan of the drill/radio instance, as paths.
 fn drill_radio() -> (String, String, String) {
-    let dir = fresh_dir();
-    std::fs::create_dir_all(&dir).unwrap();
-    let (d, p, plan) = (dir.join("d.ddl"), dir.join("p.pdl"), dir.join("plan.json"));
-    let (domain, problem) = texts();
-    std::fs::write(&d, domain).unwrap();
-    std::fs::write(&p, problem).unwrap();
-    let s = |p: &PathBuf| p.to_str().unwrap().to_string();
-    let (code, _, stderr) = keen(&[
-        "plan",
-        "--domain",
-        &s(&d),
-        "--problem",
-        &s(&p),
-        "--only",
-        "plan",
-        "--allow-non-dc",
-        "--out",
-        &s(&plan),
-    ]);
-    assert_eq!(code, 0, "{stderr}");
-    (s(&d), s(&p), s(&plan))
+    let (d, p, plan, _) = support::drill_radio_at_the_instant("cli_verify");
+    (d, p, plan)
 }
 
 fn verify(extra: &[&str]) -> (i32, String, String) {

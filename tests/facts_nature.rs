@@ -2,8 +2,10 @@
 //! end window narrower than its duration's spread is nature's promise (search module docs,
 //! *Facts*); both DC routes must read the link from the origin the same way.
 
+mod support;
+
 use domain_lang::source::SourceFile;
-use keen::pipeline::{render_text, Only, Pipeline, PipelineOptions};
+use keen::pipeline::{Only, Pipeline, PipelineOptions};
 
 /// PLATINUm's satellite ground-station window (`domains/satellite/icaps20`): `_Visible`
 /// lasts [35, 50], the fact ends it in [90, 95], after a controllable `NotVisible`.
@@ -29,19 +31,5 @@ fn a_narrow_window_on_an_uncontrollable_fact_is_dc_by_both_routes() {
         &SourceFile::new("w.ddl", WINDOW),
         &SourceFile::new("w.pdl", FACTS),
     );
-    let text = render_text(&r);
-    assert!(r.errors.is_empty(), "{text}");
-    assert_eq!(r.exit_code(), 0, "{text}");
-    assert!(r.validation.as_ref().is_some_and(|v| v.valid), "{text}");
-    assert!(
-        r.native_dc
-            .as_ref()
-            .is_some_and(|n| n.dynamically_controllable),
-        "{text}"
-    );
-    assert_eq!(
-        r.game_dc.as_ref().and_then(|g| g.agrees),
-        Some(true),
-        "{text}"
-    );
+    support::assert_planned_and_agreed(&r);
 }

@@ -2,9 +2,12 @@
 //! their declared windows with nature's fillers in the gaps, and an external timeline without
 //! observations is nature's and plays no role. Both DC routes must read them the same way.
 
+mod support;
+
 use domain_lang::source::SourceFile;
 use keen::pipeline::{render_text, Only, Pipeline, PipelineOptions, PipelineReport};
 use planner::plan::TokenRole;
+use support::assert_planned_and_agreed as planned_and_agreed;
 
 /// The issue's reproducer domain: a window `Win.w` nature opens and closes, and a camera.
 const EXT: &str = "DOMAIN EXT { TEMPORAL_MODULE tm = [0, 100], 100;
@@ -29,25 +32,6 @@ fn run(domain: &str, problem: &str) -> PipelineReport {
         &SourceFile::new("ext.ddl", domain),
         &SourceFile::new("problem.pdl", problem),
     )
-}
-
-/// Planned, valid, DC by both routes, which agree.
-fn planned_and_agreed(r: &PipelineReport) {
-    let text = render_text(r);
-    assert!(r.errors.is_empty(), "{text}");
-    assert_eq!(r.exit_code(), 0, "{text}");
-    assert!(r.validation.as_ref().is_some_and(|v| v.valid), "{text}");
-    assert!(
-        r.native_dc
-            .as_ref()
-            .is_some_and(|n| n.dynamically_controllable),
-        "{text}"
-    );
-    assert_eq!(
-        r.game_dc.as_ref().and_then(|g| g.agrees),
-        Some(true),
-        "{text}"
-    );
 }
 
 /// The issue's reproducer: before, the first observation was tied to the origin and the plan

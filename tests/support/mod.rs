@@ -13,6 +13,7 @@ use std::process::{Command, Output};
 
 use domain_lang::model::{Domain, Problem};
 use keen::exec::Nature;
+use keen::pipeline::{render_text, PipelineReport};
 use keen::rover::RoverParams;
 use planner::plan::Plan;
 use planner::search::{plan, Options, Outcome};
@@ -61,6 +62,73 @@ pub fn non_dc_satellite_files() -> Option<(PathBuf, PathBuf)> {
 pub fn rover_files(name: &str) -> (PathBuf, PathBuf) {
     let dir = root().join("problems/rover").join(name);
     (dir.join("rover.ddl"), dir.join("rover.pdl"))
+}
+
+/// Runs the built `keen` binary: its exit code (-1 when killed), stdout and stderr.
+pub fn keen_text(args: &[&str]) -> (i32, String, String) {
+    let out = keen(args);
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+/// A folder of its own for each call (created), in the folder `test` under cargo's temporary
+/// directory for tests: the tests of a binary run in parallel.
+pub fn fresh_dir(test: &str) -> PathBuf {
+    static N: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
+    let n = N.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join(format!("{test}/{n}"));
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+/// The drill/radio instance whose radio must start at the very instant a drilling ends
+/// (`keen::exec::drill_radio_texts((0, 0), 1)`: not DC in the standard semantics, DC when
+/// reactions may be instantaneous), written into a [`fresh_dir`] of `test` with a consistent
+/// plan from `keen plan --allow-non-dc`: the paths of the domain, the problem and the plan,
+/// and the folder.
+pub fn drill_radio_at_the_instant(test: &str) -> (String, String, String, PathBuf) {
+    let dir = fresh_dir(test);
+    let (domain, problem) = keen::exec::drill_radio_texts((0, 0), 1);
+    let (d, p, plan) = (dir.join("d.ddl"), dir.join("p.pdl"), dir.join("plan.json"));
+    std::fs::write(&d, domain).unwrap();
+    std::fs::write(&p, problem).unwrap();
+    let s = |p: &PathBuf| p.display().to_string();
+    let (code, _, stderr) = keen_text(&[
+        "plan",
+        "--domain",
+        &s(&d),
+        "--problem",
+        &s(&p),
+        "--only",
+        "plan",
+        "--allow-non-dc",
+        "--out",
+        &s(&plan),
+    ]);
+    assert_eq!(code, 0, "{stderr}");
+    (s(&d), s(&p), s(&plan), dir)
+}
+
+/// The pipeline found a valid plan, exit 0, and both DC routes judged it DC and agree.
+pub fn assert_planned_and_agreed(r: &PipelineReport) {
+    let text = render_text(r);
+    assert!(r.errors.is_empty(), "{text}");
+    assert_eq!(r.exit_code(), 0, "{text}");
+    assert!(r.validation.as_ref().is_some_and(|v| v.valid), "{text}");
+    assert!(
+        r.native_dc
+            .as_ref()
+            .is_some_and(|n| n.dynamically_controllable),
+        "{text}"
+    );
+    assert_eq!(
+        r.game_dc.as_ref().and_then(|g| g.agrees),
+        Some(true),
+        "{text}"
+    );
 }
 
 /// A scratch path `name` in the folder `test` under cargo's temporary directory for tests

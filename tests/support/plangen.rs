@@ -187,6 +187,21 @@ pub fn spec() -> impl Strategy<Value = Spec> {
 }
 
 impl Spec {
+    /// The (lane, index) of every token `pick` chooses, lane by lane.
+    fn positions(&self, pick: impl Fn(&Tok) -> bool) -> Vec<(usize, usize)> {
+        let pick = &pick;
+        self.lanes
+            .iter()
+            .enumerate()
+            .flat_map(|(i, lane)| {
+                lane.iter()
+                    .enumerate()
+                    .filter(move |(_, t)| pick(t))
+                    .map(move |(j, _)| (i, j))
+            })
+            .collect()
+    }
+
     /// Keeps at most [`MAX_CONTINGENT`] uncertain durations (observations first, then
     /// tokens in order); the others become controllable.
     fn limit_contingents(&mut self) {
@@ -231,17 +246,7 @@ impl Spec {
                 });
             }
         }
-        let nature: Vec<(usize, usize)> = self
-            .lanes
-            .iter()
-            .enumerate()
-            .flat_map(|(i, lane)| {
-                lane.iter()
-                    .enumerate()
-                    .filter(|(_, t)| t.uncontrollable)
-                    .map(move |(j, _)| (i, j))
-            })
-            .collect();
+        let nature = self.positions(|t| t.uncontrollable);
         for (i, lane) in self.lanes.iter().enumerate() {
             for (j, _) in lane.iter().enumerate().filter(|(_, t)| t.twin) {
                 if let Some(&(k, m)) = nature.iter().find(|(k, _)| *k != i) {
@@ -380,17 +385,7 @@ impl Spec {
     /// the last one ending at the horizon.
     pub fn ddl(&self) -> (String, String) {
         let h = self.horizon;
-        let twins: Vec<(usize, usize)> = self
-            .lanes
-            .iter()
-            .enumerate()
-            .flat_map(|(i, lane)| {
-                lane.iter()
-                    .enumerate()
-                    .filter(|(_, t)| t.twin)
-                    .map(move |(j, _)| (i, j))
-            })
-            .collect();
+        let twins = self.positions(|t| t.twin);
         let mut d = format!("DOMAIN GEN {{\n\tTEMPORAL_MODULE temporal_module = [0, {h}], {h};\n");
         let bound = |w: Option<i64>, lower: i64| match w {
             Some(w) => format!("{}", lower + w),
