@@ -136,7 +136,10 @@
 //! it are plans that need: gap fillers repeating a value, or longer than
 //! [`Options::max_gap_path`] when a path that short exists (else longer than the shortest); a filler that triggers a synchronization when the gap has another
 //! completion; a token inserted inside an already completed gap. Search is deterministic: seed 0 keeps the heuristic order, any other seed
-//! shuffles the order of equally ranked branches with a ChaCha generator.
+//! shuffles the order of equally ranked branches with a ChaCha generator. A run that spends
+//! [`Options::restart_nodes`] without an answer starts again with the next seed of a fixed
+//! sequence and twice the budget (restarts against heavy-tailed run times); an exhausted run
+//! has explored the whole space whatever its seed, so exhaustion is still a proof.
 
 mod nature;
 pub mod params;
@@ -188,6 +191,15 @@ pub struct Options {
     /// docs, *Timeline coverage*); by default a timeline's head and tail stay open, as in
     /// PLATINUm. Recorded in the plan ([`Plan::complete_timelines`]).
     pub complete_timelines: bool,
+    /// Restarts: the node budget of the first run; when a run spends its budget without an
+    /// answer, the search starts again with the next seed of a fixed sequence and twice the
+    /// budget, within the overall limits (`None`: one run). Tie-breaking mistakes near the
+    /// root cost the depth-first search exponentially many nodes (heavy-tailed run times: one
+    /// corpus problem needs 263 nodes with one seed and more than 100,000 with others); the
+    /// geometric budgets bound the waste by a constant factor. An exhausted run explored the
+    /// whole space, so it still proves that no plan exists; the answer depends only on the
+    /// input and the seed.
+    pub restart_nodes: Option<u64>,
 }
 
 impl Default for Options {
@@ -200,9 +212,14 @@ impl Default for Options {
             max_gap_path: 4,
             semantics: temporal::Semantics::Standard,
             complete_timelines: false,
+            restart_nodes: Some(RESTART_NODES),
         }
     }
 }
+
+/// The first run's node budget by default ([`Options::restart_nodes`]): well above what the
+/// rover family and most corpus problems need, so restarts only serve the hard ones.
+pub const RESTART_NODES: u64 = 20_000;
 
 /// Search statistics.
 #[derive(Clone, Debug, Default, PartialEq, Eq, Serialize)]
@@ -390,6 +407,67 @@ const ORIGIN: u32 = 0;
 
 /// Plan `problem` in `domain` (see the module documentation).
 pub fn plan(domain: &Domain, problem: &Problem, opts: &Options) -> Result<Outcome, PlanningError> {
+    let Some(first) = opts.restart_nodes else {
+        return plan_once(domain, problem, opts);
+    };
+    let started = Instant::now();
+    let mut total = Stats::default();
+    let mut budget = first.max(1);
+    for run in 0u64.. {
+        let nodes_left = opts.node_limit.map(|n| n.saturating_sub(total.nodes));
+        let run_opts = Options {
+            seed: restart_seed(opts.seed, run),
+            node_limit: Some(nodes_left.map_or(budget, |n| n.min(budget))),
+            time_limit: opts.time_limit.map(|t| t.saturating_sub(started.elapsed())),
+            restart_nodes: None,
+            ..opts.clone()
+        };
+        let mut out = plan_once(domain, problem, &run_opts)?;
+        let stats = out.stats_mut();
+        total.nodes += stats.nodes;
+        total.backtracks += stats.backtracks;
+        total.dc_checks += stats.dc_checks;
+        total.dc_failures += stats.dc_failures;
+        let spent_budget = matches!(
+            out,
+            Outcome::Limit {
+                which: "node limit",
+                ..
+            }
+        ) && nodes_left.is_none_or(|n| n > budget);
+        if !spent_budget {
+            total.micros = started.elapsed().as_micros() as u64;
+            *out.stats_mut() = total;
+            return Ok(out);
+        }
+        budget = budget.saturating_mul(2);
+    }
+    unreachable!("the restart loop returns")
+}
+
+/// The seed of restart `run`: the user's first, then a fixed sequence of other non-zero seeds.
+fn restart_seed(seed: u64, run: u64) -> u64 {
+    if run == 0 {
+        return seed;
+    }
+    match seed ^ run.wrapping_mul(0x9E37_79B9_7F4A_7C15) {
+        0 => 1,
+        s => s,
+    }
+}
+
+impl Outcome {
+    fn stats_mut(&mut self) -> &mut Stats {
+        match self {
+            Outcome::Found { stats, .. }
+            | Outcome::Exhausted { stats, .. }
+            | Outcome::Limit { stats, .. } => stats,
+        }
+    }
+}
+
+/// One depth-first run with `opts.seed` (no restarts).
+fn plan_once(domain: &Domain, problem: &Problem, opts: &Options) -> Result<Outcome, PlanningError> {
     if let Some(ct) = domain.component_types.iter().find(|t| t.kind.is_resource()) {
         return Err(PlanningError::Unsupported(format!(
             "component type `{}` is a {} (resources are not supported by the planner yet)",
