@@ -1521,29 +1521,14 @@ impl Compiler {
                 format!("`{lhs}` cannot be assigned"),
             ));
         }
-        let value = match op {
-            AssignOp::Set => self.int_expr(&rhs)?,
-            _ => {
-                let bop = match op {
-                    AssignOp::Add => BinOp::Add,
-                    AssignOp::Sub => BinOp::Sub,
-                    AssignOp::Mul => BinOp::Mul,
-                    AssignOp::Div => BinOp::Div,
-                    AssignOp::Mod => BinOp::Mod,
-                    AssignOp::BitAnd => BinOp::BitAnd,
-                    AssignOp::BitOr => BinOp::BitOr,
-                    AssignOp::BitXor => BinOp::BitXor,
-                    AssignOp::Shl => BinOp::Shl,
-                    AssignOp::Shr => BinOp::Shr,
-                    AssignOp::Set => unreachable!(),
-                };
-                CExpr::Binary(
-                    bop,
-                    Box::new(target.clone()),
-                    Box::new(self.int_expr(&rhs)?),
-                )
-                .fold()
-            }
+        let value = match assign_binop(op) {
+            None => self.int_expr(&rhs)?,
+            Some(bop) => CExpr::Binary(
+                bop,
+                Box::new(target.clone()),
+                Box::new(self.int_expr(&rhs)?),
+            )
+            .fold(),
         };
         Ok(Update::Int { target, value })
     }
