@@ -1109,6 +1109,15 @@ impl Checker<'_> {
         }
     }
 
+    /// The contingent link that ends at `x`, if any.
+    fn link_to(&self, x: TimePointId) -> Option<&crate::plan::ContingentLink> {
+        self.plan
+            .network
+            .contingents
+            .iter()
+            .find(|l| l.contingent == x)
+    }
+
     /// A problem window (absolute time) as a distance from the origin time point (the network
     /// is relative to the plan origin).
     fn relative_to_origin(&self, i: Interval) -> Interval {
@@ -1355,13 +1364,7 @@ impl Checker<'_> {
                         ),
                     ));
                 }
-                let Some(link) = self
-                    .plan
-                    .network
-                    .contingents
-                    .iter()
-                    .find(|l| l.contingent == t.end)
-                else {
+                let Some(link) = self.link_to(t.end) else {
                     found.push((
                         t.id,
                         format!(
@@ -1496,13 +1499,7 @@ impl Checker<'_> {
         end: Interval,
         duration: Interval,
     ) -> bool {
-        let Some(link) = self
-            .plan
-            .network
-            .contingents
-            .iter()
-            .find(|l| l.contingent == t.end)
-        else {
+        let Some(link) = self.link_to(t.end) else {
             return false;
         };
         let from = self.nature_range(t.start);
