@@ -26,17 +26,18 @@ const LAMP: &str = "DOMAIN LAMP { TEMPORAL_MODULE tm = [0, 100], 100;
   COMPONENT Lamp {FLEXIBLE l(primitive)} : LampType;
   SYNCHRONIZE Cam.c { VALUE Shoot() { on Lamp.l.On(); DURING [0, +INF] [0, +INF] on; } } }";
 
+/// The camera's `Shoot` given as a fact, with the lamp `Off` throughout.
+const LAMP_FACTS: &str =
+    "PROBLEM P (DOMAIN LAMP) { f0 <fact> Cam.c.Shoot() AT [0, 0] [5, 5] [5, 5];
+  l0 <fact> Lamp.l.Off() AT [0, 0] [100, 100] [1, +INF]; }";
+
 /// A fact `Shoot` whose rule no plan can satisfy: PLATINUm activates facts without expanding
 /// them (`PlanDataBaseComponent.doSetupProblem`: facts are activated, goals only get
 /// `setMandatoryExpansion`), so the problem has a plan; before, keen applied the rule to the
 /// fact and said "no plan".
 #[test]
 fn facts_trigger_no_synchronization() {
-    let (d, p) = load(
-        LAMP,
-        "PROBLEM P (DOMAIN LAMP) { f0 <fact> Cam.c.Shoot() AT [0, 0] [5, 5] [5, 5];
-           l0 <fact> Lamp.l.Off() AT [0, 0] [100, 100] [1, +INF]; }",
-    );
+    let (d, p) = load(LAMP, LAMP_FACTS);
     let (plan, dc) = found(&d, &p);
     assert!(dc);
     let r = validate(&d, &p, &plan);
@@ -62,11 +63,7 @@ fn goals_still_trigger_their_synchronizations() {
 /// synchronization.
 #[test]
 fn the_validator_rejects_a_planned_token_passed_off_as_a_fact() {
-    let (d, p) = load(
-        LAMP,
-        "PROBLEM P (DOMAIN LAMP) { f0 <fact> Cam.c.Shoot() AT [0, 0] [5, 5] [5, 5];
-           l0 <fact> Lamp.l.Off() AT [0, 0] [100, 100] [1, +INF]; }",
-    );
+    let (d, p) = load(LAMP, LAMP_FACTS);
     // Complete timelines, so that the camera has a planned token after the fact.
     let opts = Options {
         complete_timelines: true,
