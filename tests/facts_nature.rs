@@ -9,16 +9,9 @@ use keen::pipeline::{Only, Pipeline, PipelineOptions};
 
 /// PLATINUm's satellite ground-station window (`domains/satellite/icaps20`): `_Visible`
 /// lasts [35, 50], the fact ends it in [90, 95], after a controllable `NotVisible`.
-const WINDOW: &str = "DOMAIN W { TEMPORAL_MODULE tm = [0, 200], 200;
-  COMP_TYPE SingletonStateVariable WindowType (_Visible(), NotVisible()) {
-    VALUE _Visible() [35, 50] MEETS { NotVisible(); }
-    VALUE NotVisible() [1, +INF] MEETS { _Visible(); } }
-  COMPONENT GroundStation {FLEXIBLE visibility(primitive)} : WindowType; }";
+const WINDOW: &str = include_str!("../planner/tests/data/facts/window.ddl");
 
-const FACTS: &str = "PROBLEM P (DOMAIN W) {
-  f1 <fact> GroundStation.visibility.NotVisible() AT [0, 0] [40, 58] [40, 58];
-  f2 <fact> GroundStation.visibility._Visible() AT [40, 58] [90, 95] [35, 50];
-  f3 <fact> GroundStation.visibility.NotVisible() AT [90, 95] [200, 200] [1, +INF]; }";
+const FACTS: &str = include_str!("../planner/tests/data/facts/window.pdl");
 
 /// Before, the window was the controller's obligation on a contingent end: no DC plan.
 #[test]

@@ -89,16 +89,9 @@ fn the_validator_rejects_a_planned_token_passed_off_as_a_fact() {
 /// The satellite domains' ground-station window (PLATINUm's `domains/satellite`, e.g.
 /// `rsa_h200_u10_i1_w2_g1.pdl`): `_Visible` lasts [35, 50] and the fact says nature ends it in
 /// [90, 95], after a controllable `NotVisible` that ends in [40, 58].
-const WINDOW: &str = "DOMAIN W { TEMPORAL_MODULE tm = [0, 200], 200;
-  COMP_TYPE SingletonStateVariable WindowType (_Visible(), NotVisible()) {
-    VALUE _Visible() [35, 50] MEETS { NotVisible(); }
-    VALUE NotVisible() [1, +INF] MEETS { _Visible(); } }
-  COMPONENT GroundStation {FLEXIBLE visibility(primitive)} : WindowType; }";
+const WINDOW: &str = include_str!("data/facts/window.ddl");
 
-const WINDOW_FACTS: &str = "PROBLEM P (DOMAIN W) {
-  f1 <fact> GroundStation.visibility.NotVisible() AT [0, 0] [40, 58] [40, 58];
-  f2 <fact> GroundStation.visibility._Visible() AT [40, 58] [90, 95] [35, 50];
-  f3 <fact> GroundStation.visibility.NotVisible() AT [90, 95] [200, 200] [1, +INF]; }";
+const WINDOW_FACTS: &str = include_str!("data/facts/window.pdl");
 
 /// Nature's promise: the end window [90, 95] is narrower than the duration's spread, so the
 /// link runs from the origin over it and the controller starts the window where every such
