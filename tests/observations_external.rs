@@ -10,13 +10,7 @@ use planner::plan::TokenRole;
 use support::assert_planned_and_agreed as planned_and_agreed;
 
 /// The issue's reproducer domain: a window `Win.w` nature opens and closes, and a camera.
-const EXT: &str = "DOMAIN EXT { TEMPORAL_MODULE tm = [0, 100], 100;
-  COMP_TYPE SingletonStateVariable WinType (None(), Visible()) {
-    VALUE None() [1, +INF] MEETS { Visible(); }  VALUE Visible() [1, +INF] MEETS { None(); } }
-  COMP_TYPE SingletonStateVariable CamType (Idle(), Shoot()) {
-    VALUE Idle() [1, +INF] MEETS { Shoot(); }  VALUE Shoot() [5, 5] MEETS { Idle(); } }
-  COMPONENT Win {FLEXIBLE w(uncontrollable)} : WinType;
-  COMPONENT Cam {FLEXIBLE c(primitive)} : CamType; }";
+const EXT: &str = include_str!("../planner/tests/data/observations/ext.ddl");
 
 /// `Visible` declared on [10, 100]: the gap [0, 10] before it is nature's.
 const EXTP: &str = "PROBLEM EXTP (DOMAIN EXT) { v1 <fact> Win.w.Visible() AT [10, 10] [100, 100] [90, 90];

@@ -13,13 +13,7 @@ use planner::time::Interval;
 use planner::validate::validate;
 
 /// The issue's domain: nature's window `Win.w`, and a camera.
-const EXT: &str = "DOMAIN EXT { TEMPORAL_MODULE tm = [0, 100], 100;
-  COMP_TYPE SingletonStateVariable WinType (None(), Visible()) {
-    VALUE None() [1, +INF] MEETS { Visible(); }  VALUE Visible() [1, +INF] MEETS { None(); } }
-  COMP_TYPE SingletonStateVariable CamType (Idle(), Shoot()) {
-    VALUE Idle() [1, +INF] MEETS { Shoot(); }  VALUE Shoot() [5, 5] MEETS { Idle(); } }
-  COMPONENT Win {FLEXIBLE w(uncontrollable)} : WinType;
-  COMPONENT Cam {FLEXIBLE c(primitive)} : CamType; }";
+const EXT: &str = include_str!("data/observations/ext.ddl");
 
 fn load(ddl: &str, body: &str) -> (Domain, Problem) {
     let pdl = format!(
