@@ -524,9 +524,13 @@ fn ref_close(dim: usize, cs: &[BigConstraint]) -> Option<Vec<i128>> {
         .then_some(m)
 }
 
+/// Every finite entry's constant within `±MAX_DIFFERENCE`: codes from `(−MAX_DIFFERENCE, <)`
+/// to `(MAX_DIFFERENCE, ≤)`. (The codes are not symmetric: `(−MAX_DIFFERENCE − 1, ≤)` has the
+/// same absolute code as `(MAX_DIFFERENCE, ≤)` and is out of range.)
 fn ref_in_range(m: &[i128]) -> bool {
-    let lim = ref_code(i128::from(MAX_DIFFERENCE), false);
-    m.iter().all(|&r| r == i128::MAX || r.abs() <= lim)
+    let lo = ref_code(-i128::from(MAX_DIFFERENCE), true);
+    let hi = ref_code(i128::from(MAX_DIFFERENCE), false);
+    m.iter().all(|&r| r == i128::MAX || (lo..=hi).contains(&r))
 }
 
 fn entries_i128(z: &Dbm) -> Vec<i128> {
