@@ -379,8 +379,8 @@ enum Command {
         #[command(flatten)]
         semantics: SemanticsFlag,
     },
-    /// Write the timed game of a plan (Plan, StateVar and Observer automata; standard-DC
-    /// encoding, see keen::encode) with its `.q` query, and print the model size.
+    /// Write the timed game of a plan (Plan, StateVar and Observer automata; the encoding of
+    /// `--semantics`, see keen::encode) with its `.q` query, and print the model size.
     ///
     /// The plan is validated first: an invalid plan is refused (exit 1, its violations
     /// listed), as the game of an invalid plan proves nothing. Exit 0 written, 2 input errors.
@@ -403,6 +403,8 @@ enum Command {
         /// Output directory.
         #[arg(long)]
         out: std::path::PathBuf,
+        #[command(flatten)]
+        semantics: SemanticsFlag,
     },
     /// The executive: JSON lines on stdin (observations) and stdout (commands); see
     /// src/exec/PROTOCOL.md.
@@ -723,6 +725,7 @@ fn run(cli: Cli) -> ExitCode {
             problem,
             format,
             out,
+            semantics,
         } => {
             use keen::encode::ExportFormat;
             let format = match format.as_str() {
@@ -730,7 +733,14 @@ fn run(cli: Cli) -> ExitCode {
                 "plan2tiga" => ExportFormat::Plan2tiga,
                 _ => ExportFormat::Xta,
             };
-            let o = keen::encode::export_command(&plan, &domain, &problem, format, &out);
+            let o = keen::encode::export_command(
+                &plan,
+                &domain,
+                &problem,
+                format,
+                semantics.get(),
+                &out,
+            );
             print_out(&o.stdout);
             print_err(&o.stderr);
             ExitCode::from(o.code)

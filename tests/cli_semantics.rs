@@ -197,7 +197,15 @@ fn every_command_has_the_same_flag() {
             && plan.contains("[possible values: standard, instantaneous]"),
         "{plan}"
     );
-    for cmd in ["verify", "synthesize", "simulate", "execute", "sweep", "dc"] {
+    for cmd in [
+        "verify",
+        "synthesize",
+        "simulate",
+        "execute",
+        "sweep",
+        "dc",
+        "export",
+    ] {
         assert_eq!(help(cmd), plan, "{cmd}");
     }
 }

@@ -10,14 +10,14 @@ use support::{rover_default_plan, RoverPlan};
 fn rover_plan_exports_and_loads_back() {
     let RoverPlan { plan, domain, .. } = rover_default_plan("p1-w1-f10");
     let dir = std::env::temp_dir().join(format!("keen-encode-export-{}", std::process::id()));
-    let xta = export(&plan, &domain, ExportFormat::Xta, &dir).unwrap();
+    let xta = export(&plan, &domain, ExportFormat::Xta, Semantics::Standard, &dir).unwrap();
     let text = std::fs::read_to_string(dir.join("model.xta")).unwrap();
     assert_eq!(text.len(), xta.size.bytes);
     let sys = tga::xta::parse(&text, "model.xta").unwrap();
     tga::model::Network::compile(&sys).unwrap();
     let q = std::fs::read_to_string(dir.join("model.q")).unwrap();
     assert_eq!(tga::query::parse(&q, "model.q").unwrap().len(), 1);
-    let xml = export(&plan, &domain, ExportFormat::Xml, &dir).unwrap();
+    let xml = export(&plan, &domain, ExportFormat::Xml, Semantics::Standard, &dir).unwrap();
     let back = tga::xml::parse(
         &std::fs::read_to_string(dir.join("model.xml")).unwrap(),
         "model.xml",
@@ -77,4 +77,28 @@ fn reductions_shrink_the_rover_model() {
         let sys = tga::xta::parse(&m.xta, "model.xta").unwrap();
         tga::model::Network::compile(&sys).unwrap();
     }
+}
+
+/// `keen export --semantics`: each semantics writes its own game (the standard one observes
+/// nature's ends a tick late; instantaneous reaction needs no such delay), and each loads back.
+#[test]
+fn each_semantics_exports_its_own_game() {
+    let RoverPlan { plan, domain, .. } = rover_default_plan("p1-w1-f10");
+    let texts: Vec<String> = [Semantics::Standard, Semantics::InstantaneousReaction]
+        .into_iter()
+        .map(|s| {
+            let dir = std::env::temp_dir().join(format!(
+                "keen-encode-export-{}-{}",
+                s.name(),
+                std::process::id()
+            ));
+            export(&plan, &domain, ExportFormat::Xta, s, &dir).unwrap();
+            let text = std::fs::read_to_string(dir.join("model.xta")).unwrap();
+            let sys = tga::xta::parse(&text, "model.xta").unwrap();
+            tga::model::Network::compile(&sys).unwrap();
+            std::fs::remove_dir_all(&dir).ok();
+            text
+        })
+        .collect();
+    assert_ne!(texts[0], texts[1]);
 }

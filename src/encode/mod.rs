@@ -760,6 +760,7 @@ pub fn export(
     plan: &Plan,
     domain: &Domain,
     format: ExportFormat,
+    semantics: Semantics,
     dir: &std::path::Path,
 ) -> Result<Exported, String> {
     std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
@@ -781,7 +782,7 @@ pub fn export(
         });
     }
     let started = std::time::Instant::now();
-    let model = GameNet::from_plan(plan, domain, Semantics::Standard)
+    let model = GameNet::from_plan(plan, domain, semantics)
         .and_then(|g| g.to_model())
         .map_err(|e| e.to_string())?;
     let micros = started.elapsed().as_micros();
@@ -814,6 +815,7 @@ pub fn export_command(
     domain: &std::path::Path,
     problem: &std::path::Path,
     format: ExportFormat,
+    semantics: Semantics,
     out: &std::path::Path,
 ) -> crate::plan_cmd::CommandOutput {
     use crate::exit;
@@ -837,7 +839,7 @@ pub fn export_command(
             ),
         );
     }
-    match export(&plan, &domain, format, out) {
+    match export(&plan, &domain, format, semantics, out) {
         Ok(e) => {
             let mut s = String::new();
             for f in &e.files {
@@ -845,8 +847,13 @@ pub fn export_command(
             }
             let _ = writeln!(
                 s,
-                "model: {} locations, {} edges, {} clocks, {} bytes (encoded in {} µs)",
-                e.size.locations, e.size.edges, e.size.clocks, e.size.bytes, e.micros
+                "model: {} locations, {} edges, {} clocks, {} bytes (encoded in {} µs); {} semantics",
+                e.size.locations,
+                e.size.edges,
+                e.size.clocks,
+                e.size.bytes,
+                e.micros,
+                semantics.name()
             );
             CommandOutput {
                 code: exit::OK,
