@@ -186,10 +186,7 @@ def goac_table(args):
         rows = list(csv.DictReader(f))
 
     def run(r, optimal):
-        d = os.path.join(args.corpus, r["pair"])
-        cmd = [args.keen, "plan", "--domain", os.path.join(d, os.path.basename(r["domain"])),
-               "--problem", os.path.join(d, os.path.basename(r["problem"])),
-               "--format", "json", "--timeout", str(args.timeout), *args.extra]
+        cmd = plan_command(args, r, "--format", "json")
         if optimal:
             cmd.append("--optimal")
         try:
@@ -255,6 +252,15 @@ def goac_table(args):
     print(f"{len(rows)} pairs, {len(results)} runs; exit codes {dict(codes)} -> {args.out}")
 
 
+def plan_command(args, r, *flags):
+    """`keen plan` on pair `r` of the corpus, with `flags`, the planning limit and the user's
+    extra flags."""
+    d = os.path.join(args.corpus, r["pair"])
+    return [args.keen, "plan", "--domain", os.path.join(d, os.path.basename(r["domain"])),
+            "--problem", os.path.join(d, os.path.basename(r["problem"])), *flags,
+            "--timeout", str(args.timeout), *args.extra]
+
+
 def outcome(rc, out):
     low = out.lower()
     if rc is None:
@@ -283,11 +289,7 @@ def survey(args):
         rows = [r for r in rows if args.only in r["problem"]]
 
     def run(r):
-        d = os.path.join(args.corpus, r["pair"])
-        cmd = [args.keen, "plan", "--domain", os.path.join(d, os.path.basename(r["domain"])),
-               "--problem", os.path.join(d, os.path.basename(r["problem"])),
-               "--only", "verify", "--allow-non-dc", "--timeout", str(args.timeout),
-               *args.extra]
+        cmd = plan_command(args, r, "--only", "verify", "--allow-non-dc")
         try:
             p = subprocess.run(cmd, capture_output=True, timeout=args.timeout * 3 + 10)
             out = (p.stdout + p.stderr).decode("utf-8", "replace")
@@ -333,23 +335,22 @@ def main():
     g = sub.add_parser("goac")
     g.add_argument("--git", required=True)
     g.add_argument("--out", required=True)
-    t = sub.add_parser("goac-table")
-    t.add_argument("--corpus", required=True)
-    t.add_argument("--keen", default="target/release/keen")
-    t.add_argument("--out", required=True)
-    t.add_argument("--jobs", type=int, default=2)
-    t.add_argument("--timeout", type=int, default=60)
-    t.add_argument("extra", nargs="*")
-    s = sub.add_parser("survey")
-    s.add_argument("--corpus", required=True)
-    s.add_argument("--keen", default="target/release/keen")
-    s.add_argument("--out", required=True)
-    s.add_argument("--jobs", type=int, default=2)
-    s.add_argument("--timeout", type=int, default=10)
+
+    def runner(name, timeout):
+        r = sub.add_parser(name)
+        r.add_argument("--corpus", required=True)
+        r.add_argument("--keen", default="target/release/keen")
+        r.add_argument("--out", required=True)
+        r.add_argument("--jobs", type=int, default=2)
+        r.add_argument("--timeout", type=int, default=timeout, help="keen's planning limit (s)")
+        r.add_argument("extra", nargs="*")
+        return r
+
+    runner("goac-table", 60)
+    s = runner("survey", 10)
     s.add_argument("--only", default="")
     s.add_argument("--top", type=int, default=8)
     s.add_argument("--resources", action="store_true", help="survey pairs with resources too")
-    s.add_argument("extra", nargs="*")
     args = ap.parse_args()
     {"extract": extract, "goac": goac, "goac-table": goac_table, "survey": survey}[args.cmd](args)
 
