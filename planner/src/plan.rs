@@ -150,8 +150,87 @@ pub struct Timeline {
     pub name: String,
     /// External (observed, nature's) timeline.
     pub external: bool,
-    /// Tokens in temporal order; consecutive tokens share a time point.
+    /// A resource's timeline: its tokens are activities on the resource (see [`Resource`]),
+    /// which may overlap, not a sequence. Absent for a state variable's timeline.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub resource: Option<Resource>,
+    /// Tokens in temporal order; on a state variable's timeline consecutive tokens share a
+    /// time point. On a resource's timeline, in the order of their start windows.
     pub tokens: Vec<Token>,
+}
+
+/// What a resource's timeline holds, and the bounds its activities must respect.
+///
+/// **Semantics** (one specification; the search, the validator and the game encoding each
+/// implement it independently). A resource's tokens are *activities* with one amount, their
+/// first parameter (`REQUIREMENT(a)`, `CONSUMPTION(a)`, `PRODUCTION(a)`), as PLATINUm reads
+/// them (`RequirementResourceEvent`: the token's interval; `ConsumptionResourceEvent`: its
+/// start; `ProductionResourceEvent`: its end):
+/// - a renewable resource's `REQUIREMENT(a)` holds `a` units over its token's half-open
+///   interval `[start, end)`: an activity ending at `t` frees its units for one starting at
+///   `t`. At every instant the units held sum to at most `capacity`;
+/// - a consumable resource's level starts at `initial`; `CONSUMPTION(a)` takes `a` at its
+///   token's start, `PRODUCTION(a)` adds `a` at its token's end. Events at the same instant
+///   apply together: the level *after* every event of an instant lies in `[min, max]`.
+///
+/// A plan is *resource-safe* when this holds for every schedule its network allows
+/// (contingent links read as the ranges nature stays in), so for every execution whatever
+/// nature does. The game decides the weaker property that matters under uncertainty (a
+/// controller that, observing nature, keeps within the bounds), so resource-safe and DC
+/// implies DC with resources, not the converse.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
+pub enum Resource {
+    /// `RenewableResource T (capacity)`: `REQUIREMENT` activities.
+    Renewable {
+        /// Most units held at once.
+        capacity: i64,
+    },
+    /// `ConsumableResource T (min, max[, initial])`: `CONSUMPTION` and `PRODUCTION`
+    /// activities.
+    Consumable {
+        /// Least level.
+        min: i64,
+        /// Greatest level.
+        max: i64,
+        /// Level at the origin (PLATINUm's two-number form: `max`).
+        initial: i64,
+    },
+}
+
+/// What one resource activity does to its resource (by the value's name, as DDL.3 spells it).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum ActivityKind {
+    /// `REQUIREMENT(a)`: holds `a` units over `[start, end)`.
+    Requirement,
+    /// `CONSUMPTION(a)`: takes `a` at its start.
+    Consumption,
+    /// `PRODUCTION(a)`: adds `a` at its end.
+    Production,
+}
+
+impl ActivityKind {
+    /// The kind a resource token's value names, if any.
+    pub fn of_value(value: &str) -> Option<ActivityKind> {
+        match value {
+            "REQUIREMENT" => Some(ActivityKind::Requirement),
+            "CONSUMPTION" => Some(ActivityKind::Consumption),
+            "PRODUCTION" => Some(ActivityKind::Production),
+            _ => None,
+        }
+    }
+}
+
+impl Token {
+    /// A resource activity's amount, `[lo, hi]` (equal once bound): its first parameter.
+    /// `None` when the token has no integer first parameter.
+    pub fn amount(&self) -> Option<(i64, i64)> {
+        match self.parameters.first()? {
+            ParamValue::Int(v) => Some((*v, *v)),
+            ParamValue::Range { lo, hi } => Some((*lo, *hi)),
+            _ => None,
+        }
+    }
 }
 
 impl Timeline {
@@ -657,6 +736,7 @@ pub(crate) mod tests {
             component: "A".into(),
             name: "a".into(),
             external: false,
+            resource: None,
             tokens: vec![
                 Token {
                     id: TokenId(0),

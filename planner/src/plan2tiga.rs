@@ -601,6 +601,7 @@ pub fn parse(text: &str) -> Result<Plan, ParseError> {
             component: raw.name.clone(),
             name: raw.name,
             external,
+            resource: None,
             tokens,
         });
     }

@@ -1967,6 +1967,7 @@ impl Search<'_> {
                 component: d.components[dt.component].name.clone(),
                 name: dt.name.clone(),
                 external: dt.external,
+                resource: None,
                 tokens,
             });
         }
