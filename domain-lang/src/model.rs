@@ -292,12 +292,13 @@ pub enum ComponentKind {
     SingletonStateVariable,
     /// `SimpleGroundStateVariable`: values without parameters.
     SimpleGroundStateVariable,
-    /// `RenewableResource (capacity)`. Modelled, not supported by the planner.
+    /// `RenewableResource (capacity)`: levels `[0, capacity]`, initially `capacity`.
     RenewableResource {
         /// The capacity.
         capacity: i64,
     },
-    /// `ConsumableResource (min, max[, initial])`. Modelled, not supported by the planner.
+    /// `ConsumableResource (min, max[, initial])`: levels `[min, max]`, initially `initial`
+    /// (`max` when not given).
     ConsumableResource {
         /// Minimum level.
         min: i64,
@@ -309,12 +310,31 @@ pub enum ComponentKind {
 }
 
 impl ComponentKind {
-    /// Whether this is a resource (which the planner rejects).
+    /// Whether this is a resource (a renewable or a consumable).
     pub fn is_resource(self) -> bool {
         matches!(
             self,
             ComponentKind::RenewableResource { .. } | ComponentKind::ConsumableResource { .. }
         )
+    }
+
+    /// A resource's `(min, max, initial)` levels with PLATINUm's defaults resolved, `None`
+    /// for a state variable.
+    ///
+    /// PLATINUm's `DDLv3Compiler.addDiscreteResource` makes a renewable of capacity `c` a
+    /// resource of levels `[0, c]` starting at `c`; `addReservoirResource` starts a
+    /// two-number consumable `(min, max)` at `max` (every version up to 2021-01) and takes a
+    /// three-number one's third number as its initial level (`getInitCapacity`, 2021-03 on).
+    pub fn resource_levels(self) -> Option<(i64, i64, i64)> {
+        match self {
+            ComponentKind::RenewableResource { capacity } => Some((0, capacity, capacity)),
+            ComponentKind::ConsumableResource { min, max, initial } => {
+                Some((min, max, initial.unwrap_or(max)))
+            }
+            ComponentKind::SingletonStateVariable | ComponentKind::SimpleGroundStateVariable => {
+                None
+            }
+        }
     }
 }
 
@@ -1000,5 +1020,34 @@ impl Problem {
         self.tokens
             .iter_enumerated()
             .filter(move |(_, t)| t.kind == kind)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::ComponentKind;
+
+    #[test]
+    fn resource_levels_resolve_platinum_defaults() {
+        assert_eq!(
+            ComponentKind::RenewableResource { capacity: 10 }.resource_levels(),
+            Some((0, 10, 10))
+        );
+        let two = ComponentKind::ConsumableResource {
+            min: 2,
+            max: 30,
+            initial: None,
+        };
+        assert_eq!(two.resource_levels(), Some((2, 30, 30)));
+        let three = ComponentKind::ConsumableResource {
+            min: 0,
+            max: 30,
+            initial: Some(5),
+        };
+        assert_eq!(three.resource_levels(), Some((0, 30, 5)));
+        assert_eq!(
+            ComponentKind::SingletonStateVariable.resource_levels(),
+            None
+        );
     }
 }
