@@ -147,17 +147,6 @@ fn gecko_2g_states_facts_outside_its_horizon() {
     assert!(shown.contains("E0412") && shown.contains("`f2`"), "{shown}");
 }
 
-#[test]
-fn resources_are_not_supported_yet() {
-    let Some(dir) = common::corpus() else { return };
-    let dir = dir.join("ddl3");
-    let e = run(&dir.join("ddl3__test.ddl"), &dir.join("ddl3__test.pdl")).unwrap_err();
-    assert!(
-        matches!(&e, PlanningError::Unsupported(m) if m.contains("MotionEnergyType") && m.contains("RenewableResource")),
-        "{e}"
-    );
-}
-
 /// PLATINUm's `dc` satellite problems are DC when timelines' tails stay open (PLATINUm's
 /// rule); filled to the horizon (`complete_timelines`) they are not, and a non-DC plan is
 /// returned only on request.

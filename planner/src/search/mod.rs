@@ -98,6 +98,24 @@
 //! tail, the last end inside the horizon), which implies the others along the timeline. PLATINUm
 //! keeps every token inside; a fact outside the horizon is [`PlanningError::FactOutsideHorizon`].
 //!
+//! **Resources.** A resource's timeline holds *activities* (`REQUIREMENT`, `CONSUMPTION`,
+//! `PRODUCTION` tokens with their amount; semantics in [`crate::plan::Resource`]), not a
+//! sequence: an activity is placed by joining the timeline's set, inside the horizon, and is
+//! justified like any token (a `PRODUCTION` may trigger the synchronization that makes it).
+//! When the agenda is empty, before gap completion (fail first), the search looks for a
+//! *resource flaw* on the network with nature's durations as ranges (a second incremental
+//! STN, kept on the same undo trail, so that the flaw holds for every schedule the plan's
+//! network allows, not only the pruning scenario): a set of requirements that may all overlap
+//! beyond the capacity, or a consumption (production) whose level may leave the bounds
+//! (`resource` module: the detection, its soundness argument and its resolvers). The flaw
+//! with the fewest resolvers is resolved: a precedence (recorded as a relation whose reason
+//! names the resource), a narrower open amount, or a new production (consumption) before the
+//! event, with at least the missing amount. A plan is returned only when no resource flaw is
+//! left, so every plan is *resource-safe*: its bounds hold in every schedule, whatever nature
+//! does; with the leaf's DC check, a DC plan is DC with its resources (the game, which lets
+//! the controller react to nature, may accept more). Activities the search adds are bounded:
+//! at most as many on a resource as the rules and the problem put there.
+//!
 //! **Flaws and resolvers**, in the order they are picked:
 //! 1. *placement* of an unscheduled token (a fact, goal, or expanded target): one branch per
 //!    open gap of its timeline, left to right (earliest first). Placing also posts the least
@@ -135,7 +153,10 @@
 //! horizon's consistency), so exhausting it proves that no plan exists *in this space*. Outside
 //! it are plans that need: gap fillers repeating a value, or longer than
 //! [`Options::max_gap_path`] when a path that short exists (else longer than the shortest); a filler that triggers a synchronization when the gap has another
-//! completion; a token inserted inside an already completed gap. Search is deterministic: seed 0 keeps the heuristic order, any other seed
+//! completion; a token inserted inside an already completed gap; resource activities beyond
+//! the bound of *Resources*, and plans whose resources are safe only in the schedules a
+//! controller picks, not in all of them (pairwise-overlapping requirements that no schedule
+//! makes overlap at once count as a flaw). Search is deterministic: seed 0 keeps the heuristic order, any other seed
 //! shuffles the order of equally ranked branches with a ChaCha generator. A run that spends
 //! [`Options::restart_nodes`] without an answer starts again with the next seed of a fixed
 //! sequence and twice the budget (restarts against heavy-tailed run times); an exhausted run
@@ -143,15 +164,16 @@
 
 mod nature;
 pub mod params;
+mod resource;
 
 use std::collections::VecDeque;
 use std::rc::Rc;
 use std::time::{Duration, Instant};
 
 use domain_lang::model::{
-    Controllability as MCtl, Domain, Id, ParamConstraint, ParamValue as MParam, Problem,
-    ProblemTokenId, SyncParam, SyncRuleId, TargetMode, TimelineId, TokenKind, TransitionParam,
-    ValueId,
+    ComponentKind, Controllability as MCtl, Domain, Id, ParamConstraint, ParamValue as MParam,
+    Problem, ProblemTokenId, SyncParam, SyncRuleId, TargetMode, TimelineId, TokenKind,
+    TransitionParam, ValueId,
 };
 use domain_lang::relation::Point;
 use rand::seq::SliceRandom;
@@ -161,8 +183,9 @@ use serde::Serialize;
 use thiserror::Error;
 
 use crate::plan::{
-    ContingentLink, Controllability, Endpoint, ParamValue, Plan, Relation, RequirementLink,
-    TimePoint, TimePointId, Timeline, Token, TokenId, TokenRef, TokenRole,
+    ActivityKind, ContingentLink, Controllability, Endpoint, ParamValue, Plan, Relation,
+    RequirementLink, Resource, TimePoint, TimePointId, Timeline, Token, TokenId, TokenRef,
+    TokenRole,
 };
 use crate::temporal::{self, Stn};
 use crate::time::{Bound, Interval};
@@ -217,6 +240,10 @@ impl Default for Options {
     }
 }
 
+/// The work limit of one resource flaw detection (steps of its critical-set search): far above
+/// what real domains need; reaching it stops the search as a limit, never as an answer.
+const RESOURCE_WORK: u64 = 1_000_000;
+
 /// The first run's node budget by default ([`Options::restart_nodes`]): well above what the
 /// rover family and most corpus problems need, so restarts only serve the hard ones.
 pub const RESTART_NODES: u64 = 20_000;
@@ -232,8 +259,15 @@ pub struct Stats {
     pub dc_checks: u64,
     /// Candidates that were not dynamically controllable.
     pub dc_failures: u64,
+    /// Resource flaws resolved (choice points on a resource's activities).
+    #[serde(skip_serializing_if = "is_zero")]
+    pub resource_flaws: u64,
     /// Wall-clock time in microseconds.
     pub micros: u64,
+}
+
+fn is_zero(n: &u64) -> bool {
+    *n == 0
 }
 
 /// The result of planning.
@@ -268,9 +302,6 @@ pub enum Outcome {
 /// Inputs the planner cannot handle.
 #[derive(Debug, Error, PartialEq, Eq)]
 pub enum PlanningError {
-    /// A construct the planner does not support yet.
-    #[error("not supported yet: {0}")]
-    Unsupported(String),
     /// The temporal library rejected a network (a bug or an overflow).
     #[error("temporal network: {0}")]
     Temporal(String),
@@ -372,6 +403,9 @@ struct State {
     uf: Vec<u32>,
     agenda: VecDeque<Flaw>,
     n_points: u32,
+    /// Per timeline: the activities the search added to resolve resource flaws (empty when
+    /// the domain has no resource).
+    added: Vec<u32>,
 }
 
 enum Stop {
@@ -401,6 +435,13 @@ struct Search<'a> {
     /// Relation reasons, built once: per synchronization rule, and for problem relations.
     rule_reasons: Vec<Rc<str>>,
     problem_reason: Rc<str>,
+    /// Per domain timeline: its resource's bounds, and the reason of the precedences its
+    /// flaws post (`None`: a state variable's timeline).
+    levels: Vec<Option<(resource::Levels, Rc<str>)>>,
+    /// The plan's network with nature's durations as ranges (every schedule it allows), for
+    /// the resource flaws; `None` when the search STN states them so already
+    /// ([`Options::allow_non_dc`]) or the domain has no resource.
+    rstn: Option<Stn>,
 }
 
 const ORIGIN: u32 = 0;
@@ -468,16 +509,23 @@ impl Outcome {
 
 /// One depth-first run with `opts.seed` (no restarts).
 fn plan_once(domain: &Domain, problem: &Problem, opts: &Options) -> Result<Outcome, PlanningError> {
-    if let Some(ct) = domain.component_types.iter().find(|t| t.kind.is_resource()) {
-        return Err(PlanningError::Unsupported(format!(
-            "component type `{}` is a {} (resources are not supported by the planner yet)",
-            ct.name,
-            match ct.kind {
-                domain_lang::model::ComponentKind::RenewableResource { .. } => "RenewableResource",
-                _ => "ConsumableResource",
-            }
-        )));
-    }
+    let levels: Vec<Option<(resource::Levels, Rc<str>)>> = domain
+        .timelines
+        .iter_enumerated()
+        .map(|(tl, _)| {
+            let kind = domain.component_types[domain.timeline_type(tl)].kind;
+            let (min, max, initial) = kind.resource_levels()?;
+            let levels = resource::Levels {
+                min,
+                max,
+                initial,
+                renewable: matches!(kind, ComponentKind::RenewableResource { .. }),
+            };
+            let reason = Rc::from(format!("resource {}", domain.timeline_name(tl)));
+            Some((levels, reason))
+        })
+        .collect();
+    let has_resources = levels.iter().any(Option::is_some);
     let started = Instant::now();
     let mut s = Search {
         d: domain,
@@ -506,6 +554,8 @@ fn plan_once(domain: &Domain, problem: &Problem, opts: &Options) -> Result<Outco
             })
             .collect(),
         problem_reason: Rc::from("problem relation"),
+        rstn: (has_resources && !opts.allow_non_dc).then(Stn::new),
+        levels,
     };
     let result = match s.root() {
         Ok(None) => Ok(None),
@@ -575,6 +625,47 @@ fn scenario(v: &domain_lang::model::Value, ranges: bool) -> Interval {
     match v.controllability {
         MCtl::Uncontrollable if !ranges => latest(v.duration),
         _ => v.duration,
+    }
+}
+
+/// `y − x ∈ b` in `stn`; false on inconsistency.
+fn post_to(stn: &mut Stn, x: u32, y: u32, b: Interval) -> Result<bool, Stop> {
+    let (tx, ty) = (temporal::TimePointId(x), temporal::TimePointId(y));
+    let edges = [
+        (tx, ty, b.ub.as_finite()),
+        (ty, tx, b.lb.as_finite().map(|l| -l)),
+    ];
+    for (from, to, w) in edges {
+        let Some(w) = w else { continue };
+        match stn.add_constraint(from, to, w) {
+            Ok(Ok(())) => {}
+            Ok(Err(_)) => return Ok(false),
+            Err(e) => return Err(Stop::Error(PlanningError::Temporal(e.to_string()))),
+        }
+    }
+    Ok(true)
+}
+
+/// The range network's distances, computed once per source point and flaw detection.
+struct RangeDistances<'a> {
+    stn: &'a Stn,
+    rows: std::cell::RefCell<std::collections::HashMap<u32, Vec<Option<i64>>>>,
+    error: std::cell::Cell<bool>,
+}
+
+impl resource::Distances for RangeDistances<'_> {
+    fn d(&self, x: u32, y: u32) -> Option<i64> {
+        let mut rows = self.rows.borrow_mut();
+        let row = rows.entry(x).or_insert_with(|| {
+            self.stn
+                .latest(temporal::TimePointId(x))
+                .unwrap_or_else(|_| {
+                    // An overflow in the distances: the caller reports it.
+                    self.error.set(true);
+                    Vec::new()
+                })
+        });
+        row.get(y as usize).copied().flatten()
     }
 }
 
@@ -652,6 +743,9 @@ impl Search<'_> {
         st.n_points += 1;
         if id as usize >= self.stn.len() {
             self.stn.add_time_point(format!("p{id}"));
+            if let Some(r) = &mut self.rstn {
+                r.add_time_point(format!("p{id}"));
+            }
         }
         st.uf.push(id);
         id
@@ -667,24 +761,27 @@ impl Search<'_> {
         }
     }
 
-    /// `y − x ∈ stn_bounds` in the search STN; false on inconsistency.
+    /// `y − x ∈ b` in the search STN (and the range network); false on inconsistency.
     fn stn_post(&mut self, x: u32, y: u32, b: Interval) -> Result<bool, Stop> {
-        let (tx, ty) = (temporal::TimePointId(x), temporal::TimePointId(y));
-        if let Bound::Finite(u) = b.ub {
-            match self.stn.add_constraint(tx, ty, u) {
-                Ok(Ok(())) => {}
-                Ok(Err(_)) => return Ok(false),
-                Err(e) => return Err(Stop::Error(PlanningError::Temporal(e.to_string()))),
-            }
+        self.post_nature(x, y, b, b)
+    }
+
+    /// One of nature's durations: `y − x ∈ scenario` in the search STN (its pruning
+    /// scenario), `range` in the range network (every schedule).
+    fn post_nature(
+        &mut self,
+        x: u32,
+        y: u32,
+        range: Interval,
+        scenario: Interval,
+    ) -> Result<bool, Stop> {
+        if !post_to(&mut self.stn, x, y, scenario)? {
+            return Ok(false);
         }
-        if let Bound::Finite(l) = b.lb {
-            match self.stn.add_constraint(ty, tx, -l) {
-                Ok(Ok(())) => {}
-                Ok(Err(_)) => return Ok(false),
-                Err(e) => return Err(Stop::Error(PlanningError::Temporal(e.to_string()))),
-            }
+        match &mut self.rstn {
+            Some(r) => post_to(r, x, y, range),
+            None => Ok(true),
         }
-        Ok(true)
     }
 
     /// A requirement link of the plan (also posted to the STN).
@@ -758,7 +855,7 @@ impl Search<'_> {
         }
         if v.controllability == MCtl::Uncontrollable || external {
             self.contingents.push((start, end, v.duration));
-            if !self.stn_post(start, end, scenario(v, self.opts.allow_non_dc))? {
+            if !self.post_nature(start, end, v.duration, scenario(v, self.opts.allow_non_dc))? {
                 return Ok(None);
             }
         } else if !self.require(start, end, v.duration)? {
@@ -784,6 +881,11 @@ impl Search<'_> {
             uf: Vec::new(),
             agenda: VecDeque::new(),
             n_points: 0,
+            added: if self.rstn.is_some() || self.levels.iter().any(Option::is_some) {
+                vec![0; ntl]
+            } else {
+                Vec::new()
+            },
         };
         let o = self.new_point(&mut st);
         debug_assert_eq!(o, ORIGIN);
@@ -883,11 +985,12 @@ impl Search<'_> {
                 let ok = match link {
                     Link::FromStart(b) => {
                         self.contingents.push((s, e, b));
-                        self.stn_post(s, e, self.nature(b))?
+                        self.post_nature(s, e, b, self.nature(b))?
                     }
                     Link::FromOrigin(b) => {
                         self.contingents.push((ORIGIN, e, b));
-                        self.stn_post(ORIGIN, e, self.nature(b))? && self.require(s, e, duration)?
+                        self.post_nature(ORIGIN, e, b, self.nature(b))?
+                            && self.require(s, e, duration)?
                     }
                 };
                 if !ok {
@@ -933,9 +1036,10 @@ impl Search<'_> {
                 return Ok(None);
             }
         }
-        // External timelines with no observation are left empty; they are nature's.
+        // External timelines with no observation are left empty; they are nature's. A
+        // resource's activities are no sequence: no gap, head or tail.
         for (tl, t) in d.timelines.iter_enumerated() {
-            if t.external {
+            if t.external || self.levels[tl.index()].is_some() {
                 st.start_closed[tl.index()] = true;
                 st.end_closed[tl.index()] = true;
             }
@@ -1010,7 +1114,7 @@ impl Search<'_> {
                 Link::FromStart(_) => s,
             };
             self.contingents[slot] = (from, e, link.bounds());
-            if !self.stn_post(from, e, self.nature(link.bounds()))? {
+            if !self.post_nature(from, e, link.bounds(), self.nature(link.bounds()))? {
                 return Ok(false);
             }
             st.toks[i as usize].placed = true;
@@ -1066,6 +1170,9 @@ impl Search<'_> {
                 };
                 if let Some((links, contingents, rels)) = top.trail.take() {
                     self.stn.pop();
+                    if let Some(r) = &mut self.rstn {
+                        r.pop();
+                    }
                     self.links.truncate(links);
                     self.contingents.truncate(contingents);
                     self.rels.truncate(rels);
@@ -1089,6 +1196,9 @@ impl Search<'_> {
                     })?
                 };
                 self.stn.push();
+                if let Some(r) = &mut self.rstn {
+                    r.push();
+                }
                 top.trail = Some((self.links.len(), self.contingents.len(), self.rels.len()));
                 if self.apply(&mut next, alt)? {
                     current = Some(next);
@@ -1108,7 +1218,7 @@ impl Search<'_> {
         }
         if let Some(flaw) = st.agenda.pop_front() {
             return match flaw {
-                Flaw::Place(t) => Ok(self.place(st, t)),
+                Flaw::Place(t) => self.place(st, t),
                 Flaw::Justify(t) => Ok(self.justify(st, t)),
                 Flaw::Target {
                     trigger,
@@ -1117,6 +1227,10 @@ impl Search<'_> {
                     created,
                 } => self.target(st, trigger, rule, assigned, created),
             };
+        }
+        if let Some(fixes) = self.resource_flaw(&st)? {
+            let alts = fixes.into_iter().map(Alt::Resource).collect();
+            return Ok(Expand::Choose(st, alts));
         }
         if let Some(gap) = self.first_gap(&st) {
             return Ok(self.complete_gap(st, gap));
@@ -1153,6 +1267,7 @@ impl Search<'_> {
             } => self.assign_target(st, trigger, rule, assigned, created, with),
             Alt::Fill { tl, gap, path } => self.fill(st, tl, gap, &path),
             Alt::Open { tl, gap } => self.leave_open(st, tl, gap),
+            Alt::Resource(fix) => self.resolve(st, fix),
         }
     }
 
@@ -1160,12 +1275,15 @@ impl Search<'_> {
         self.gapmin[a.index()][b.index()]
     }
 
-    fn place(&mut self, st: State, t: u32) -> Expand {
+    fn place(&mut self, st: State, t: u32) -> Result<Expand, Stop> {
         let tok = &st.toks[t as usize];
         if tok.placed {
-            return Expand::Next(st);
+            return Ok(Expand::Next(st));
         }
         let tl = tok.tl.index();
+        if self.levels[tl].is_some() {
+            return self.place_activity(st, t);
+        }
         let n = st.seq[tl].len();
         let mut positions: Vec<usize> = (0..=n)
             .filter(|&k| {
@@ -1177,7 +1295,177 @@ impl Search<'_> {
             .collect();
         self.order(&mut positions);
         let alts = positions.into_iter().map(|k| Alt::Place { t, k }).collect();
-        Expand::Choose(st, alts)
+        Ok(Expand::Choose(st, alts))
+    }
+
+    /// A resource's activity joins its timeline's set (no position: activities may overlap),
+    /// inside the horizon (the plan states it, having no sequence to bound it), and is
+    /// justified next.
+    fn place_activity(&mut self, mut st: State, t: u32) -> Result<Expand, Stop> {
+        let tok = &st.toks[t as usize];
+        let (tl, start, end) = (tok.tl.index(), tok.start, tok.end);
+        let h = Interval::finite(0, self.p.horizon - self.p.origin);
+        if !self.require(ORIGIN, start, h)? || !self.require(ORIGIN, end, h)? {
+            return Ok(Expand::Fail);
+        }
+        Rc::make_mut(&mut st.seq[tl]).push(t);
+        st.toks[t as usize].placed = true;
+        st.agenda.push_front(Flaw::Justify(t));
+        Ok(Expand::Next(st))
+    }
+
+    /// The resource flaw with the fewest resolvers (module docs, *Resources*), over every
+    /// resource timeline; `None` when every resource is safe in every schedule.
+    fn resource_flaw(&mut self, st: &State) -> Result<Option<Vec<resource::Fix>>, Stop> {
+        if !self.levels.iter().any(Option::is_some) {
+            return Ok(None);
+        }
+        let dist = RangeDistances {
+            stn: self.rstn.as_ref().unwrap_or(&self.stn),
+            rows: Default::default(),
+            error: Default::default(),
+        };
+        let mut work = RESOURCE_WORK;
+        let mut best: Option<Vec<resource::Fix>> = None;
+        for (tl, lv) in self.levels.iter().enumerate() {
+            let Some((levels, _)) = lv else { continue };
+            let acts: Vec<resource::Activity> = st.seq[tl]
+                .iter()
+                .filter_map(|&t| {
+                    let tok = &st.toks[t as usize];
+                    let kind = ActivityKind::of_value(&self.d.values[tok.value].name)?;
+                    let var = *tok.args.first()?;
+                    let params::Dom::Int { lo, hi } = *st.params.dom(var) else {
+                        return None;
+                    };
+                    Some(resource::Activity {
+                        tok: t,
+                        kind,
+                        var,
+                        lo: i64::try_from(lo).ok()?,
+                        hi: i64::try_from(hi).ok()?,
+                        start: tok.start,
+                        end: tok.end,
+                    })
+                })
+                .collect();
+            // The search space's bound: no more added activities than the rules and the
+            // problem put there.
+            let added = st.added[tl] as usize;
+            let may_add = added < acts.len().saturating_sub(added);
+            let found = resource::flaw(*levels, &acts, &dist, may_add, &mut work)
+                .map_err(|_| Stop::Limit("resource flaw detection work limit"))?;
+            if dist.error.get() {
+                return Err(Stop::Error(PlanningError::Temporal(
+                    "overflow in the range network's distances".into(),
+                )));
+            }
+            if let Some(f) = found {
+                if best.as_ref().is_none_or(|b| f.len() < b.len()) {
+                    best = Some(f);
+                }
+            }
+        }
+        if let Some(b) = &mut best {
+            self.stats.resource_flaws += 1;
+            self.order(b);
+        }
+        Ok(best)
+    }
+
+    /// Apply one resolver of a resource flaw.
+    fn resolve(&mut self, st: &mut State, fix: resource::Fix) -> Result<bool, Stop> {
+        let point = |end: bool| if end { Point::End } else { Point::Start };
+        match fix {
+            resource::Fix::Order {
+                a,
+                a_end,
+                b,
+                b_end,
+                gap,
+            } => {
+                let (pa, pb) = (point(a_end), point(b_end));
+                let bounds = Interval {
+                    lb: Bound::Finite(gap),
+                    ub: Bound::PosInf,
+                };
+                let tl = st.toks[a as usize].tl.index();
+                self.rels.push(RelRec {
+                    a,
+                    pa,
+                    b,
+                    pb,
+                    bounds,
+                    reason: Rc::clone(&self.levels[tl].as_ref().expect("a resource").1),
+                });
+                let (x, y) = (
+                    point_of(&st.toks[a as usize], pa),
+                    point_of(&st.toks[b as usize], pb),
+                );
+                self.require(x, y, bounds)
+            }
+            resource::Fix::Amount { var, op, value } => Ok(st
+                .params
+                .post(ParamConstraint::Linear {
+                    terms: smallvec::smallvec![(1, var)],
+                    op,
+                    rhs: value,
+                })
+                .is_ok()),
+            resource::Fix::Add {
+                kind,
+                before,
+                before_end,
+                least,
+            } => {
+                let tl = st.toks[before as usize].tl;
+                let name = match kind {
+                    ActivityKind::Production => "PRODUCTION",
+                    ActivityKind::Consumption => "CONSUMPTION",
+                    ActivityKind::Requirement => "REQUIREMENT",
+                };
+                let Some(&value) = self
+                    .d
+                    .timeline_values(tl)
+                    .iter()
+                    .find(|&&v| self.d.values[v].name == name)
+                else {
+                    return Ok(false);
+                };
+                let Some(c) = self.new_token(st, tl, value, None, TokenRole::Planned, None)? else {
+                    return Ok(false);
+                };
+                if !self.within_horizon(st.toks[c as usize].end)? {
+                    return Ok(false);
+                }
+                st.added[tl.index()] += 1;
+                let var = st.toks[c as usize].args[0];
+                if st
+                    .params
+                    .post(ParamConstraint::Linear {
+                        terms: smallvec::smallvec![(1, var)],
+                        op: domain_lang::ast::CmpOp::Ge,
+                        rhs: least,
+                    })
+                    .is_err()
+                {
+                    return Ok(false);
+                }
+                st.agenda.push_front(Flaw::Place(c));
+                // Its event at or before the one it serves.
+                let c_end = kind == ActivityKind::Production;
+                self.resolve(
+                    st,
+                    resource::Fix::Order {
+                        a: c,
+                        a_end: c_end,
+                        b: before,
+                        b_end: before_end,
+                        gap: 0,
+                    },
+                )
+            }
+        }
     }
 
     /// Place token `t` at position `k` of its timeline.
@@ -1489,7 +1777,7 @@ impl Search<'_> {
     fn forced_gap(&mut self, st: &State) -> Option<(usize, Gap)> {
         for tl in 0..st.seq.len() {
             let tlid = TimelineId::from_index(tl);
-            if self.d.timelines[tlid].external {
+            if self.d.timelines[tlid].external || self.levels[tl].is_some() {
                 continue;
             }
             for k in 0..st.joined[tl].len() {
@@ -1523,7 +1811,7 @@ impl Search<'_> {
 
     fn first_gap(&self, st: &State) -> Option<(usize, Gap)> {
         for tl in 0..st.seq.len() {
-            if self.d.timelines[TimelineId::from_index(tl)].external {
+            if self.d.timelines[TimelineId::from_index(tl)].external || self.levels[tl].is_some() {
                 continue;
             }
             // Open heads and tails (module docs, *Timeline coverage*): an empty timeline
@@ -1871,10 +2159,28 @@ impl Search<'_> {
         order.extend(
             (0..d.timelines.len()).filter(|&t| d.timelines[TimelineId::from_index(t)].external),
         );
+        // A resource's activities in the order of their earliest starts (then as made).
+        let mut seqs: Vec<Rc<Vec<u32>>> = st.seq.clone();
+        if self.levels.iter().any(Option::is_some) {
+            let earliest = self
+                .stn
+                .earliest(temporal::TimePointId(ORIGIN))
+                .map_err(|e| Stop::Error(PlanningError::Temporal(e.to_string())))?;
+            for (tl, lv) in self.levels.iter().enumerate() {
+                if lv.is_some() {
+                    Rc::make_mut(&mut seqs[tl]).sort_by_key(|&t| {
+                        (
+                            earliest[st.toks[t as usize].start as usize].unwrap_or(i64::MIN),
+                            t,
+                        )
+                    });
+                }
+            }
+        }
         let mut tok_id: Vec<Option<u32>> = vec![None; st.toks.len()];
         let mut next_tok = 0u32;
         for &tl in &order {
-            for &t in st.seq[tl].iter() {
+            for &t in seqs[tl].iter() {
                 tok_id[t as usize] = Some(next_tok);
                 next_tok += 1;
             }
@@ -1897,7 +2203,7 @@ impl Search<'_> {
         for &tl in &order {
             let tlid = TimelineId::from_index(tl);
             let name = d.timeline_name(tlid);
-            for (k, &t) in st.seq[tl].iter().enumerate() {
+            for (k, &t) in seqs[tl].iter().enumerate() {
                 let tok = &st.toks[t as usize];
                 point(tok.start, format!("{name}#{k}.start"), &mut plan);
                 point(tok.end, format!("{name}#{k}.end"), &mut plan);
@@ -1931,7 +2237,7 @@ impl Search<'_> {
             let tlid = TimelineId::from_index(tl);
             let dt = &d.timelines[tlid];
             let mut tokens = Vec::new();
-            for &t in st.seq[tl].iter() {
+            for &t in seqs[tl].iter() {
                 let tok = &st.toks[t as usize];
                 let v = &d.values[tok.value];
                 let (s, e) = (tp(tok.start), tp(tok.end));
@@ -1967,7 +2273,17 @@ impl Search<'_> {
                 component: d.components[dt.component].name.clone(),
                 name: dt.name.clone(),
                 external: dt.external,
-                resource: None,
+                resource: self.levels[tl].as_ref().map(|(lv, _)| {
+                    if lv.renewable {
+                        Resource::Renewable { capacity: lv.max }
+                    } else {
+                        Resource::Consumable {
+                            min: lv.min,
+                            max: lv.max,
+                            initial: lv.initial,
+                        }
+                    }
+                }),
                 tokens,
             });
         }
@@ -2028,6 +2344,8 @@ enum Alt {
     },
     /// Leave a timeline's head or tail open (the default rule).
     Open { tl: usize, gap: Gap },
+    /// Resolve a resource flaw.
+    Resource(resource::Fix),
 }
 
 /// A choice point on the search stack.
