@@ -59,6 +59,7 @@
 //! | E0230 | conflicting bindings of a problem variable |
 //! | E0231 | relation in a problem without a left label |
 //! | E0232 | the input holds no `DOMAIN` / no `PROBLEM` block |
+//! | E0233 | a constraint on one numeric variable that no value of its type satisfies (`?amount >= 11` on a capacity of 10) |
 //! | W0201 | `<c>` on a value named with a leading `_`: the flag wins |
 //! | W0202 | unknown flag, ignored |
 //! | W0203 | value declared without a `VALUE` block |
@@ -68,6 +69,7 @@
 //! | W0207 | unknown timeline tag, ignored |
 //! | W0208 | `trex_external` on a timeline whose type a planned timeline shares: its activities are uncontrollable on both |
 //! | W0209 | contradictory timeline tags: the one leaving more to nature wins |
+//! | W0210 | a timeline tag on a resource, ignored (PLATINUm reads none: a resource is planned, its activities controllable) |
 
 // A `Diagnostic` is large, but errors are the cold path and are pushed as they are.
 #![allow(clippy::result_large_err)]
@@ -389,6 +391,38 @@ impl Cx {
         out
     }
 
+    /// A resource timeline's tags, all ignored: PLATINUm builds a resource from its type
+    /// alone (`DDLv3Compiler.addDiscreteResource` / `addReservoirResource` read no tag), so
+    /// a resource is never external and its activities are the plan's. A tag that would mean
+    /// something on a state variable gets W0210.
+    fn resource_timeline_tags(&mut self, tags: &[ast::Flag]) -> TimelineTags {
+        const HARMLESS: [&str; 4] = [
+            "primitive",
+            "trex_internal",
+            "dispatch_asap",
+            "trex_internal_dispatch_asap",
+        ];
+        for f in tags.iter().filter(|f| !HARMLESS.contains(&f.text())) {
+            self.push(
+                Diagnostic::warning(
+                    "W0210",
+                    format!("timeline tag `{}` on a resource is ignored", f.text()),
+                    f.span(),
+                )
+                .with_label("a resource timeline is planned, its activities controllable")
+                .with_note(
+                    "PLATINUm builds a resource from its component type alone and reads no \
+                     timeline tag",
+                ),
+            );
+        }
+        TimelineTags {
+            external: None,
+            functional: false,
+            delegated: None,
+        }
+    }
+
     /// Mark the variables of a decision that failed to resolve.
     fn break_args(&mut self, d: &ast::Decision) {
         self.broken
@@ -497,18 +531,8 @@ impl Cx {
     }
 
     fn arity(&mut self, value: &str, expected: usize, d: &ast::Decision) {
-        if d.args.len() != expected {
-            self.push(
-                Diagnostic::error(
-                    "E0210",
-                    format!(
-                        "value `{value}` takes {expected} parameter(s) but {} were given",
-                        d.args.len()
-                    ),
-                    d.parens,
-                )
-                .with_label(format!("expected {expected} parameter(s)")),
-            );
+        if let Some(e) = arity_error(value, expected, d) {
+            self.push(e);
         }
     }
 
@@ -654,24 +678,23 @@ impl Cx {
                 .with_label("always false"))
             };
         }
-        // `x = c` with c outside x's type is a typo or a modelling error.
-        if let ([(p, k)], ast::CmpOp::Eq) = (coefs.as_slice(), c.op) {
-            if k.abs() == 1 {
-                let v = rhs * k;
-                let ty = vars
-                    .iter()
-                    .find(|x| x.1 == *p)
-                    .map(|x| x.2)
-                    .expect("var of a term");
-                if let ParamTypeKind::Numeric { range } = dom.param_types[ty].kind {
-                    if !range.contains(Bound::Finite(v as i64)) {
-                        return Err(out_of_range(
-                            v as i64,
-                            &dom.param_types[ty].name,
-                            range,
-                            c.span,
-                        ));
+        // A constraint on one variable that no value of its type satisfies (`x = c` with c
+        // outside the type, `?amount >= 11` on a capacity of 10) is a typo or a modelling
+        // error: whatever holds it can never be in a plan.
+        if let [(p, k)] = coefs.as_slice() {
+            let ty = vars
+                .iter()
+                .find(|x| x.1 == *p)
+                .map(|x| x.2)
+                .expect("var of a term");
+            if let ParamTypeKind::Numeric { range } = dom.param_types[ty].kind {
+                if c.op == ast::CmpOp::Eq && k.abs() == 1 {
+                    let v = (rhs * k) as i64;
+                    if !range.contains(Bound::Finite(v)) {
+                        return Err(out_of_range(dom, ty, v, c.span));
                     }
+                } else if !satisfiable_in(range, *k, c.op, rhs) {
+                    return Err(unsatisfiable_in_type(dom, ty, c.span));
                 }
             }
         }
@@ -683,19 +706,151 @@ impl Cx {
     }
 }
 
+/// E0210 when `d` gives other than `expected` parameters to `value`.
+fn arity_error(value: &str, expected: usize, d: &ast::Decision) -> Option<Diagnostic> {
+    (d.args.len() != expected).then(|| {
+        Diagnostic::error(
+            "E0210",
+            format!(
+                "value `{value}` takes {expected} parameter(s) but {} were given",
+                d.args.len()
+            ),
+            d.parens,
+        )
+        .with_label(format!("expected {expected} parameter(s)"))
+    })
+}
+
 fn too_large(span: Span) -> Diagnostic {
     Diagnostic::error("E0202", "number too large", span).with_label(format!(
         "expected a magnitude of at most {MAX_FINITE} (or INF)"
     ))
 }
 
-fn out_of_range(v: i64, ty: &str, range: Interval, span: Span) -> Diagnostic {
-    Diagnostic::error(
+/// Whether some integer `x` in `range` has `k·x op rhs` (`k ≠ 0`).
+fn satisfiable_in(range: Interval, k: i128, op: ast::CmpOp, rhs: i128) -> bool {
+    use ast::CmpOp::*;
+    let lo = match range.lb {
+        Bound::Finite(v) => Some(v as i128),
+        _ => None,
+    };
+    let hi = match range.ub {
+        Bound::Finite(v) => Some(v as i128),
+        _ => None,
+    };
+    // Dividing by a negative coefficient turns the comparison around.
+    let (k, rhs, op) = if k < 0 {
+        let flipped = match op {
+            Lt => Gt,
+            Le => Ge,
+            Gt => Lt,
+            Ge => Le,
+            o => o,
+        };
+        (-k, -rhs, flipped)
+    } else {
+        (k, rhs, op)
+    };
+    let floor = rhs.div_euclid(k);
+    let ceil = -(-rhs).div_euclid(k);
+    let at_most = |m: i128| lo.is_none_or(|l| l <= m);
+    let at_least = |m: i128| hi.is_none_or(|h| h >= m);
+    match op {
+        Le => at_most(floor),
+        Lt => at_most(ceil - 1),
+        Ge => at_least(ceil),
+        Gt => at_least(floor + 1),
+        Eq => rhs % k == 0 && at_most(floor) && at_least(floor),
+        Ne => !(lo.is_some() && lo == hi && lo.map(|l| l * k) == Some(rhs)),
+    }
+}
+
+/// The resource type whose activities' amount has parameter type `ty`.
+fn resource_of_amount(dom: &Domain, ty: ParamTypeId) -> Option<&ComponentType> {
+    dom.component_types.iter().find(|t| {
+        t.kind.is_resource()
+            && t.values
+                .first()
+                .is_some_and(|&v| dom.values[v].params.first() == Some(&ty))
+    })
+}
+
+/// What bounds a resource amount, for the help of E0217 and E0233.
+fn amount_help(t: &ComponentType) -> Option<String> {
+    match t.kind {
+        ComponentKind::RenewableResource { capacity } => Some(format!(
+            "`{}` is a renewable resource of capacity {capacity}: a `REQUIREMENT` holds \
+             0 to {capacity} units",
+            t.name
+        )),
+        ComponentKind::ConsumableResource { min, max, .. } => Some(format!(
+            "`{}` is a consumable resource of levels [{min}, {max}]: one `PRODUCTION` or \
+             `CONSUMPTION` moves 0 to {} units (max − min)",
+            t.name,
+            max - min
+        )),
+        ComponentKind::SingletonStateVariable | ComponentKind::SimpleGroundStateVariable => None,
+    }
+}
+
+/// E0217: `v` is not a value of `ty`.
+fn out_of_range(dom: &Domain, ty: ParamTypeId, v: i64, span: Span) -> Diagnostic {
+    let t = &dom.param_types[ty];
+    let range = match t.kind {
+        ParamTypeKind::Numeric { range } => range,
+        ParamTypeKind::Enumeration { .. } => unreachable!("numeric types only"),
+    };
+    let resource = resource_of_amount(dom, ty);
+    let what = match (resource, v < 0) {
+        (Some(_), true) => format!("negative amount {v}"),
+        (Some(r), false) if matches!(r.kind, ComponentKind::RenewableResource { .. }) => {
+            format!("amount {v} exceeds the capacity")
+        }
+        (Some(_), false) => format!("amount {v} exceeds max − min"),
+        (None, _) => format!("value {v} is outside parameter type `{}` {range}", t.name),
+    };
+    let mut d = Diagnostic::error(
         "E0217",
-        format!("value {v} is outside parameter type `{ty}` {range}"),
+        match resource {
+            Some(r) => format!("{what} of resource `{}`: amounts are in {range}", r.name),
+            None => what,
+        },
         span,
     )
-    .with_label(format!("expected a value in {range}"))
+    .with_label(format!("expected a value in {range}"));
+    if let Some(help) = resource.and_then(amount_help) {
+        d = d.with_help(help);
+    }
+    d
+}
+
+/// E0233: a constraint on one variable that no value of its type `ty` satisfies.
+fn unsatisfiable_in_type(dom: &Domain, ty: ParamTypeId, span: Span) -> Diagnostic {
+    let t = &dom.param_types[ty];
+    let range = match t.kind {
+        ParamTypeKind::Numeric { range } => range,
+        ParamTypeKind::Enumeration { .. } => unreachable!("numeric types only"),
+    };
+    let resource = resource_of_amount(dom, ty);
+    let mut d = Diagnostic::error(
+        "E0233",
+        match resource {
+            Some(r) => format!(
+                "no amount of resource `{}` satisfies this constraint (amounts are in {range})",
+                r.name
+            ),
+            None => format!(
+                "no value of parameter type `{}` {range} satisfies this constraint",
+                t.name
+            ),
+        },
+        span,
+    )
+    .with_label("never holds");
+    if let Some(help) = resource.and_then(amount_help) {
+        d = d.with_help(help);
+    }
+    d
 }
 
 /// A single unsigned, uncoefficiented atom, if the expression is one.
@@ -825,7 +980,7 @@ fn literal_value(dom: &Domain, ty: ParamTypeId, lit: &Literal) -> Result<ParamVa
                 if range.contains(Bound::Finite(v)) {
                     Ok(ParamValue::Number(v))
                 } else {
-                    Err(out_of_range(v, &tyd.name, *range, n.span))
+                    Err(out_of_range(dom, ty, v, n.span))
                 }
             }
             NumberValue::PosInf | NumberValue::NegInf => {
@@ -1040,8 +1195,22 @@ fn resolve_value(cx: &mut Cx, dom: &Domain, tl: TimelineId, d: &ast::Decision) -
     let ty = &dom.component_types[tyid];
     match dom.value_by_name(tyid, d.name.text) {
         Some(v) => {
-            cx.arity(&dom.values[v].name, dom.values[v].params.len(), d);
-            (d.args.len() == dom.values[v].params.len()).then_some(v)
+            let Some(mut e) = arity_error(&dom.values[v].name, dom.values[v].params.len(), d)
+            else {
+                return Some(v);
+            };
+            if ty.kind.is_resource() {
+                e = e.with_help(format!(
+                    "a resource activity has one parameter, its amount: `{}(?amount)`",
+                    d.name.text
+                ));
+            }
+            cx.push(e);
+            None
+        }
+        None if ty.kind.is_resource() => {
+            cx.push(wrong_resource_activity(dom, tyid, tl, d));
+            None
         }
         None => {
             cx.unknown(
@@ -1058,6 +1227,69 @@ fn resolve_value(cx: &mut Cx, dom: &Domain, tl: TimelineId, d: &ast::Decision) -
             None
         }
     }
+}
+
+/// E0209 for a resource timeline: which activities its kind has, and the one meant (a
+/// renewable's units come back, so what a consumable calls a use is `CONSUMPTION`; a
+/// `PRODUCTION` or `CONSUMPTION` on a renewable is its `REQUIREMENT`).
+fn wrong_resource_activity(
+    dom: &Domain,
+    ty: ComponentTypeId,
+    tl: TimelineId,
+    d: &ast::Decision,
+) -> Diagnostic {
+    let t = &dom.component_types[ty];
+    let (kind, meant) = match t.kind {
+        ComponentKind::RenewableResource { capacity } => (
+            format!("renewable resource (capacity {capacity})"),
+            "REQUIREMENT",
+        ),
+        ComponentKind::ConsumableResource { min, max, .. } => {
+            let meant = match d.resource_kind() {
+                Some(ast::ResourceDecisionKind::Production) => "PRODUCTION",
+                _ => "CONSUMPTION",
+            };
+            (
+                format!("consumable resource (levels [{min}, {max}])"),
+                meant,
+            )
+        }
+        ComponentKind::SingletonStateVariable | ComponentKind::SimpleGroundStateVariable => {
+            unreachable!("called for resource types only")
+        }
+    };
+    let names: Vec<String> = t
+        .values
+        .iter()
+        .map(|&v| format!("`{}`", dom.values[v].name))
+        .collect();
+    let why = match (t.kind, d.resource_kind()) {
+        (
+            ComponentKind::ConsumableResource { .. },
+            Some(ast::ResourceDecisionKind::Requirement),
+        ) => {
+            "; a requirement gives its units back when it ends, a consumable's are used up: \
+             `CONSUMPTION` takes them at its start, `PRODUCTION` adds them at its end"
+        }
+        (ComponentKind::RenewableResource { .. }, Some(_)) => {
+            "; a renewable resource's units are held while a `REQUIREMENT` lasts and given back \
+             when it ends"
+        }
+        _ => "",
+    };
+    Diagnostic::error(
+        "E0209",
+        format!(
+            "unknown value `{}` for timeline `{}`: type `{}` is a {kind}",
+            d.name.text,
+            dom.timeline_name(tl),
+            t.name
+        ),
+        d.name.span,
+    )
+    .with_label(format!("not an activity of a {kind}"))
+    .with_help(format!("did you mean `{meant}`?"))
+    .with_note(format!("its activities are {}{why}", names.join(", ")))
 }
 
 // ---------------------------------------------------------------------------------------
@@ -1152,9 +1384,6 @@ impl DomainLowerer {
                 continue;
             };
             let ty = self.dom.timeline_type(tl);
-            if self.dom.component_types[ty].kind.is_resource() {
-                continue;
-            }
             let others: Vec<TimelineId> = self
                 .dom
                 .timelines
@@ -1388,7 +1617,14 @@ impl DomainLowerer {
                 }
                 (kind, values)
             }
-            ast::CompTypeDef::Resource(r) => self.resource(id, t, r)?,
+            ast::CompTypeDef::Resource(r) => {
+                let Some(lowered) = self.resource(id, t, r) else {
+                    // Reported; its components are not reported again as of an unknown type.
+                    self.cx.broken.insert(t.name.text.to_owned());
+                    return None;
+                };
+                lowered
+            }
         };
         self.dom.push_component_type(ComponentType {
             name: t.name.text.to_owned(),
@@ -1424,7 +1660,14 @@ impl DomainLowerer {
                 &["REQUIREMENT"],
             ),
             (ast::ResourceKind::Renewable, &[c]) => {
-                bad(&mut self.cx, format!("negative capacity {c}"));
+                self.cx.push(
+                    Diagnostic::error("E0224", format!("negative capacity {c}"), r.parens)
+                        .with_label("invalid resource arguments")
+                        .with_help(
+                            "a capacity is the number of units the resource holds, 0 or more \
+                             (PLATINUm's grammar reads a positive number here)",
+                        ),
+                );
                 return None;
             }
             (ast::ResourceKind::Consumable, &[min, max])
@@ -1808,7 +2051,11 @@ impl DomainLowerer {
                 self.cx.duplicate("timeline", &t.name, s);
                 continue;
             }
-            let tags = self.cx.timeline_tags(&t.tags);
+            let tags = if self.dom.component_types[ty].kind.is_resource() {
+                self.cx.resource_timeline_tags(&t.tags)
+            } else {
+                self.cx.timeline_tags(&t.tags)
+            };
             timelines.push(self.dom.timelines.push(Timeline {
                 name: t.name.text.to_owned(),
                 component: id,
@@ -2427,6 +2674,52 @@ impl<'d> ProblemLowerer<'d> {
         match self.cx.constraint(self.dom, c, &mut resolve, &known) {
             Ok(k) => self.prob.constraints.extend(k),
             Err(e) => self.cx.push(e),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::satisfiable_in;
+    use crate::ast::CmpOp::*;
+    use crate::time::{Bound, Interval};
+
+    #[test]
+    fn satisfiable_in_agrees_with_enumeration() {
+        let ranges = [
+            Interval::finite(0, 10),
+            Interval::finite(-3, 3),
+            Interval::finite(5, 5),
+            Interval::new(Bound::NegInf, Bound::Finite(2)),
+        ];
+        for range in ranges {
+            for k in [-3i128, -2, -1, 1, 2, 3] {
+                for rhs in -40i128..=40 {
+                    for op in [Eq, Ne, Lt, Le, Gt, Ge] {
+                        let (lo, hi) = match (range.lb, range.ub) {
+                            (Bound::Finite(l), Bound::Finite(h)) => (l as i128, h as i128),
+                            // |k·x| > 40 ≥ |rhs| below -100: every comparison answers there
+                            // as it does at -100.
+                            (_, Bound::Finite(h)) => (-100, h as i128),
+                            _ => unreachable!(),
+                        };
+                        let expected = (lo..=hi).any(|x| match op {
+                            Eq => k * x == rhs,
+                            Ne => k * x != rhs,
+                            Lt => k * x < rhs,
+                            Le => k * x <= rhs,
+                            Gt => k * x > rhs,
+                            Ge => k * x >= rhs,
+                        });
+                        assert_eq!(
+                            satisfiable_in(range, k, op, rhs),
+                            expected,
+                            "{k}·x {} {rhs} in {range}",
+                            op.as_str()
+                        );
+                    }
+                }
+            }
         }
     }
 }

@@ -862,7 +862,7 @@ impl Domain {
         format!("{}.{}", self.components[t.component].name, t.name)
     }
 
-    /// Whether any timeline belongs to a resource component (unsupported by the planner).
+    /// Whether the domain declares a resource component type.
     pub fn uses_resources(&self) -> bool {
         self.component_types.iter().any(|t| t.kind.is_resource())
     }

@@ -24,7 +24,7 @@
 //! | W0410 | a cycle of zero-duration values (a timeline may loop in it without time passing) |
 //! | W0412 | a goal's start or end window lies outside `[origin, horizon]` (no plan reaches it) |
 //! | W0415 | an observation that nothing can follow ends before the horizon (nothing is stated after the last observation, so the plan cannot rely on that time anyway) |
-//! | W0414 | a resource component type (accepted, but not supported by the planner) |
+//! | W0414 | (retired: resources are planned; it said they were not) |
 
 use crate::diagnostic::{Diagnostic, Span};
 use crate::lower::Diagnostics;
@@ -38,7 +38,6 @@ pub fn validate(domain: &Domain, problem: Option<&Problem>) -> Diagnostics {
         dom: domain,
         out: Diagnostics::default(),
     };
-    v.resources();
     v.durations();
     v.successors(problem.is_none());
     v.zero_cycles();
@@ -68,24 +67,6 @@ fn state_values(dom: &Domain) -> impl Iterator<Item = (ValueId, &Value)> + '_ {
 }
 
 impl Validator<'_> {
-    fn resources(&mut self) {
-        for t in &self.dom.component_types {
-            if t.kind.is_resource() {
-                self.out.domain.push(
-                    Diagnostic::warning(
-                        "W0414",
-                        format!(
-                            "resource component type `{}` is not supported by the planner",
-                            t.name
-                        ),
-                        t.span,
-                    )
-                    .with_label("accepted and modelled, but planning with it is rejected"),
-                );
-            }
-        }
-    }
-
     fn durations(&mut self) {
         let length = self
             .dom

@@ -1,4 +1,4 @@
-// W0414: a resource component type is accepted but not supported by the planner
+// E0224: a renewable resource of negative capacity (reported once, not again where a component uses it)
 DOMAIN Base {
 	TEMPORAL_MODULE tm = [0, 100], 100;
 	PAR_TYPE EnumerationParameterType location = { base, site1, site2 };
@@ -17,11 +17,13 @@ DOMAIN Base {
 		VALUE Visible() [1, +INF] MEETS { NotVisible(); }
 		VALUE NotVisible() [1, +INF] MEETS { Visible(); }
 	}
-	COMP_TYPE RenewableResource Power (5)
-	COMPONENT Power { FLEXIBLE p(primitive) } : Power;
+	COMP_TYPE RenewableResource PowerType (-3)
+	COMP_TYPE ConsumableResource BatteryType (5, 35)
 	COMPONENT Rover { FLEXIBLE nav(functional) } : RoverType;
 	COMPONENT Arm { FLEXIBLE arm(primitive) } : ArmType;
 	COMPONENT Window { FLEXIBLE channel(uncontrollable) } : WindowType;
+	COMPONENT Power { FLEXIBLE p(primitive) } : PowerType;
+	COMPONENT Battery { FLEXIBLE level(primitive) } : BatteryType;
 	SYNCHRONIZE Rover.nav {
 		VALUE _GoingTo(?l) {
 			cd0 <?> Window.channel.Visible();
