@@ -84,6 +84,58 @@ impl Agreement {
     }
 }
 
+/// What the native route knows of a plan's resources: the native checkers read only the
+/// temporal network, so their verdict is DC *with resources* only for a plan whose bounds hold
+/// in every schedule (resource-safe).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum NativeResources {
+    /// The plan has no resource timeline: the native verdict is the whole verdict.
+    Absent,
+    /// The plan is resource-safe (the independent validator accepts it, resource bounds
+    /// included): native DC implies DC with resources, and native not DC excludes it.
+    Safe,
+    /// The plan has resources and is not proven resource-safe (a hand-built plan, or a
+    /// validator that does not accept it): the native DC verdict alone is no verdict on DC
+    /// with resources.
+    NotProven,
+}
+
+impl NativeResources {
+    /// From the plan and the independent validator's report on it: a valid plan is
+    /// resource-safe, since the validator checks every resource bound over every schedule of
+    /// the network (a validator that does not check them refuses resource plans, which then
+    /// stay [`NativeResources::NotProven`]).
+    pub fn of(plan: &Plan, report: &planner::validate::Report) -> NativeResources {
+        if plan.timelines.iter().all(|t| t.resource.is_none()) {
+            NativeResources::Absent
+        } else if report.is_valid() {
+            NativeResources::Safe
+        } else {
+            NativeResources::NotProven
+        }
+    }
+}
+
+/// Whether the game's verdict (DC with resources) is consistent with the native one (DC of
+/// the temporal network) given what is known of the resources: `Some(false)` is a
+/// disagreement (a bug in one route), `None` an undecided game.
+///
+/// The directions: the game with resources is the game of the temporal network with more
+/// ways for nature to win, so a game won on a network the native checker rejects is always a
+/// disagreement. For a resource-safe plan (or one without resources) any strategy of the
+/// temporal game keeps the bounds, so native DC must also win. For a plan not proven
+/// resource-safe, native DC says nothing: the game may win (a controller that waits for
+/// nature before using the resource) or lose.
+pub fn resource_agreement(native: bool, resources: NativeResources, game: Verdict) -> Option<bool> {
+    match (game, resources) {
+        (Verdict::Unknown, _) => None,
+        (Verdict::Winning, _) => Some(native),
+        (Verdict::Losing, NativeResources::NotProven) => Some(true),
+        (Verdict::Losing, _) => Some(!native),
+    }
+}
+
 /// Native DC of an STNU in `semantics` (RUL⁻, cross-checked against Morris in tests).
 pub fn native_dc(stnu: &Stnu, semantics: Semantics) -> Result<bool, VvError> {
     is_dc(stnu, Algorithm::Rul, semantics).map_err(|e| VvError::Native(e.to_string()))
@@ -217,11 +269,16 @@ pub struct PlanDc {
 }
 
 impl PlanDc {
-    /// Both verdicts agree.
+    /// Both verdicts agree (a plan without resources, or a resource-safe one).
     pub fn agree(&self) -> bool {
+        self.agree_with(NativeResources::Absent)
+    }
+
+    /// The verdicts are consistent given what is known of the plan's resources
+    /// ([`resource_agreement`]).
+    pub fn agree_with(&self, resources: NativeResources) -> bool {
         match (self.native, self.game) {
-            (Some(n), Verdict::Winning) => n,
-            (Some(n), Verdict::Losing) => !n,
+            (Some(n), g) => resource_agreement(n, resources, g) == Some(true),
             (None, Verdict::Losing) => true,
             _ => false,
         }

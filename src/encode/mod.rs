@@ -166,7 +166,10 @@ use planner::temporal::Stnu;
 
 mod analysis;
 mod print;
+mod resource;
 pub(crate) mod statevar;
+
+pub use resource::{Effect, Level};
 
 /// Which reductions [`GameNet::to_model_with`] applies (all by default). Each keeps the game's
 /// verdict exact (module docs); switching them off gives the plain encoding, for measuring.
@@ -313,6 +316,10 @@ pub struct GameNet {
     pub lanes: Vec<Lane>,
     /// Game time units per input time unit (1, or `2D + 1` in the standard semantics).
     pub scale: i64,
+    /// The resources' levels (plans with resource timelines only).
+    pub levels: Vec<Level>,
+    /// Level changes applied by the points' edges.
+    pub effects: Vec<Effect>,
 }
 
 /// The generated model and its size (the measures of the paper's Fig. 4).
@@ -442,6 +449,8 @@ impl GameNet {
             origin: None,
             lanes,
             scale: 1,
+            levels: Vec::new(),
+            effects: Vec::new(),
         }
         .with_semantics(semantics)
     }
@@ -505,9 +514,10 @@ impl GameNet {
                 hi,
             });
         }
+        let (levels, events) = resource::events(plan, &alias)?;
         let mut lanes = Vec::new();
         let mut owner: Vec<bool> = alias.iter().map(|&a| a == 0).collect();
-        for tl in &plan.timelines {
+        for tl in plan.timelines.iter().filter(|tl| tl.resource.is_none()) {
             // A timeline without tokens (an external one without observations: nature's,
             // stating nothing the plan relies on) has no point to execute: no lane, no StateVar,
             // as the native check has no point for it.
@@ -550,7 +560,8 @@ impl GameNet {
                 statevar,
             });
         }
-        // Points outside any timeline (none in planner output) get their own lane.
+        // Points outside any state variable's timeline (a resource activity's own points) get
+        // their own lane.
         for (p, owned) in owner.iter().enumerate() {
             if !owned {
                 lanes.push(Lane {
@@ -561,15 +572,21 @@ impl GameNet {
                 });
             }
         }
-        GameNet {
+        let mut g = GameNet {
             names,
             reqs,
             ctgs,
             origin: Some(0),
             lanes,
             scale: 1,
+            levels: Vec::new(),
+            effects: Vec::new(),
         }
-        .with_semantics(semantics)
+        .with_semantics(semantics)?;
+        if !levels.is_empty() {
+            g.place_effects(levels, events)?;
+        }
+        Ok(g)
     }
 
     /// Applies the ε-reaction rewriting for [`Semantics::Standard`] (module docs), then splits

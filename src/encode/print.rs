@@ -46,6 +46,9 @@ enum Reader {
     Check(usize),
 }
 
+/// The one clock of the resource check: time since the last level change.
+const LEVEL_CLOCK: &str = "z";
+
 /// Waits per controllable point that get edge copies (`2^MAX_WAITS` copies at most).
 const MAX_WAITS: usize = 3;
 
@@ -630,6 +633,18 @@ impl<'a> Printer<'a> {
         for p in (0..n).filter(|&p| own_read[p]) {
             clocks.push(format!("x_{}", g.names[p]));
         }
+        // Time since the last level change (module docs, *Resources*).
+        if !g.levels.is_empty() {
+            clocks.push(LEVEL_CLOCK.into());
+        }
+        let mut changes: Vec<Vec<(usize, i64)>> = vec![Vec::new(); n];
+        for e in &g.effects {
+            let list = &mut changes[e.point];
+            match list.iter_mut().find(|(l, _)| *l == e.level) {
+                Some((_, d)) => *d = d.checked_add(e.delta).ok_or(EncodeError::Overflow(*d))?,
+                None => list.push((e.level, e.delta)),
+            }
+        }
         let mut out = String::with_capacity(4096);
         let mut size = ModelSize::default();
         let _ = writeln!(
@@ -647,6 +662,13 @@ impl<'a> Printer<'a> {
         let has_sv = g.lanes.iter().any(|l| l.statevar.is_some());
         if has_sv {
             let _ = writeln!(out, "int[0,1] bad;");
+        }
+        for lv in &g.levels {
+            let _ = writeln!(
+                out,
+                "int[{},{}] {} = {};",
+                lv.range.0, lv.range.1, lv.var, lv.initial
+            );
         }
         let _ = writeln!(out, "chan viol;");
         for lane in &g.lanes {
@@ -680,6 +702,16 @@ impl<'a> Printer<'a> {
                     }
                     if own_read[p] {
                         assign.push(format!("x_{} = 0", g.names[p]));
+                    }
+                    let mut changed = false;
+                    for &(lv, d) in changes[p].iter().filter(|(_, d)| *d != 0) {
+                        let var = &g.levels[lv].var;
+                        let op = if d < 0 { '-' } else { '+' };
+                        assign.push(format!("{var} = {var} {op} {}", d.unsigned_abs()));
+                        changed = true;
+                    }
+                    if changed {
+                        assign.push(format!("{LEVEL_CLOCK} = 0"));
                     }
                 }
                 let mut s = String::new();
@@ -743,6 +775,14 @@ impl<'a> Printer<'a> {
         if self.always_violated {
             obs.push("OK -u-> Error { }".to_string());
         }
+        for lv in &g.levels {
+            for (op, bound) in [("<", lv.min), (">", lv.max)] {
+                obs.push(format!(
+                    "OK -u-> Error {{ guard {} {op} {bound} && {LEVEL_CLOCK} > 0; }}",
+                    lv.var
+                ));
+            }
+        }
         for guard in &watch_guards {
             let atoms: Result<Vec<String>, EncodeError> =
                 guard.iter().map(|a| fmt_atom(g, &self.clock, *a)).collect();
@@ -765,6 +805,12 @@ impl<'a> Printer<'a> {
         let mut goals: Vec<String> = Vec::new();
         if has_sv {
             goals.push("bad == 0".into());
+        }
+        for lv in &g.levels {
+            goals.push(format!(
+                "{} >= {} && {} <= {}",
+                lv.var, lv.min, lv.var, lv.max
+            ));
         }
         goals.extend(g.lanes.iter().map(|l| format!("L_{}.goal", l.name)));
         let goal = if goals.is_empty() {

@@ -77,6 +77,7 @@
 
 mod executive;
 mod protocol;
+mod resources;
 mod simulate;
 mod strategy;
 
@@ -265,9 +266,13 @@ impl Controller {
         strategy: &tga::game::Strategy,
         semantics: Semantics,
     ) -> Result<Self, ControllerError> {
+        // The effect points of resource changes (`crate::encode`, *Resources*) are the game's
+        // own, not the plan's: their moves are internal to the strategy.
+        let n = plan.network.time_points.len();
         let lanes = game
             .lanes
             .iter()
+            .filter(|l| l.points.iter().all(|&p| p < n))
             .map(|l| LaneFile {
                 process: format!("L_{}", l.name),
                 points: l.points.iter().map(|&p| p as u32).collect(),
@@ -501,7 +506,8 @@ impl Controller {
     }
 
     /// The constraints of the plan's own network that a real-time schedule (ticks, one per
-    /// plan time point) violates: checked independently of the dispatcher.
+    /// plan time point) violates, and the resource bounds it breaks (levels after all the
+    /// events of each tick): checked independently of the dispatcher and of the game.
     pub fn violations_of(&self, schedule: &[Option<i64>]) -> Vec<String> {
         let k = i128::from(self.ticks_per_unit());
         let net = &self.file.plan.network;
@@ -544,6 +550,7 @@ impl Controller {
                 ));
             }
         }
+        out.extend(resources::violations(&self.file.plan, schedule, k as i64));
         out
     }
 }
