@@ -76,6 +76,10 @@ use serde::Serialize;
 use crate::plan::{Controllability, Plan, TimePointId, Token, TokenId, TokenRole};
 use crate::time::{Bound, Interval, PlanInterval};
 
+mod resource;
+
+pub use resource::{ActivityRef, ResourceBound, ResourceViolation};
+
 /// What a violation is about.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize)]
 #[serde(rename_all = "snake_case")]
@@ -100,8 +104,12 @@ pub enum ViolationKind {
     Synchronization,
     /// A fact, goal or observation of the problem is not in the plan.
     Problem,
-    /// A construct the planner does not support (resources).
-    Unsupported,
+    /// A resource bound (capacity, least or greatest level) is broken in some schedule of the
+    /// network: the violation's `resource` names the activities and the instants.
+    Resource,
+    /// The envelope of a resource may break a bound, but no schedule that breaks it could be
+    /// confirmed. Rejected all the same: the validator accepts only what it proves.
+    ResourceNotProven,
 }
 
 fn role_name(r: TokenRole) -> &'static str {
@@ -126,6 +134,10 @@ pub struct Violation {
     pub rule: Option<String>,
     /// What is wrong, with the times involved.
     pub message: String,
+    /// For [`ViolationKind::Resource`]: the bound, the level reached, the activities and the
+    /// instants, as data (the message is its text rendering).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub resource: Option<Box<ResourceViolation>>,
 }
 
 impl fmt::Display for Violation {
@@ -277,6 +289,7 @@ struct Checker<'a> {
 pub fn validate(domain: &Domain, problem: &Problem, plan: &Plan) -> Report {
     let mut out = Vec::new();
     let v = |kind, token: Option<TokenId>, rule: Option<String>, message: String| Violation {
+        resource: None,
         kind,
         token,
         rule,
@@ -285,21 +298,6 @@ pub fn validate(domain: &Domain, problem: &Problem, plan: &Plan) -> Report {
     if let Err(e) = plan.check_well_formed() {
         out.push(v(ViolationKind::Malformed, None, None, e.to_string()));
         return Report { violations: out };
-    }
-    for ct in domain
-        .component_types
-        .iter()
-        .filter(|t| t.kind.is_resource())
-    {
-        out.push(v(
-            ViolationKind::Unsupported,
-            None,
-            Some(ct.name.clone()),
-            format!(
-                "component type {} is a resource; resources are not supported yet",
-                ct.name
-            ),
-        ));
     }
     if plan.origin != problem.origin || plan.horizon != problem.horizon {
         out.push(v(
@@ -337,6 +335,7 @@ pub fn validate(domain: &Domain, problem: &Problem, plan: &Plan) -> Report {
     };
     c.timelines();
     c.tokens();
+    c.resources();
     c.successions();
     c.external_timelines();
     c.synchronizations();
@@ -353,6 +352,7 @@ impl Checker<'_> {
         message: String,
     ) {
         self.out.push(Violation {
+            resource: None,
             kind,
             token,
             rule,
@@ -433,12 +433,19 @@ impl Checker<'_> {
         // Under the open rule (`complete_timelines: false`) a planned timeline's head and tail
         // are unknown: no token, no obligation, only the horizon bounds the tokens there are.
         let complete = self.plan.complete_timelines;
-        for tl in self.plan.timelines.iter().filter(|t| !t.external) {
+        let plan = self.plan;
+        for tl in plan.timelines.iter().filter(|t| !t.external) {
+            if tl.resource.is_some() {
+                // Activities overlap and leave gaps: no coverage rule, only the horizon.
+                self.activities_inside_horizon(tl);
+                continue;
+            }
             let (Some(first), Some(last)) = (tl.tokens.first(), tl.tokens.last()) else {
                 if !complete {
                     continue;
                 }
                 self.out.push(Violation {
+                    resource: None,
                     kind: ViolationKind::Timeline,
                     token: None,
                     rule: None,
@@ -454,6 +461,7 @@ impl Checker<'_> {
             let s = self.dist.implied(origin, first.start);
             if !complete && !Interval::finite(0, h).includes(&s) {
                 self.out.push(Violation {
+                    resource: None,
                     kind: ViolationKind::Horizon,
                     token: Some(first.id),
                     rule: None,
@@ -467,6 +475,7 @@ impl Checker<'_> {
             }
             if complete && s != Interval::ZERO {
                 self.out.push(Violation {
+                    resource: None,
                     kind: ViolationKind::Timeline,
                     token: Some(first.id),
                     rule: None,
@@ -480,6 +489,7 @@ impl Checker<'_> {
             let e = self.dist.implied(origin, last.end);
             if complete && e.lb < Bound::Finite(h) {
                 self.out.push(Violation {
+ resource: None,
                     kind: ViolationKind::Timeline,
                     token: Some(last.id),
                     rule: None,
@@ -500,6 +510,7 @@ impl Checker<'_> {
                 let w = self.dist.implied(origin, x);
                 if !inside.includes(&w) {
                     self.out.push(Violation {
+                        resource: None,
                         kind: ViolationKind::Horizon,
                         token: Some(t.id),
                         rule: t.label.clone(),
@@ -516,12 +527,17 @@ impl Checker<'_> {
                 }
             }
         }
+        // A resource's activities are no sequence: nothing links consecutive ones.
         for (ti, tl) in self.plan.timelines.iter().enumerate() {
+            if tl.resource.is_some() {
+                continue;
+            }
             for pair in tl.tokens.windows(2) {
                 if pair[0].end != pair[1].start
                     && self.dist.implied(pair[0].end, pair[1].start) != Interval::ZERO
                 {
                     self.out.push(Violation {
+                        resource: None,
                         kind: ViolationKind::Timeline,
                         token: Some(pair[1].id),
                         rule: None,
@@ -612,6 +628,7 @@ impl Checker<'_> {
                     self.val_of.push(None);
                     self.args_of.push(Vec::new());
                     self.out.push(Violation {
+                        resource: None,
                         kind: ViolationKind::Value,
                         token: Some(t.id),
                         rule: None,
@@ -623,6 +640,7 @@ impl Checker<'_> {
                 let mut args = Vec::new();
                 if val.params.len() != t.parameters.len() {
                     self.out.push(Violation {
+                        resource: None,
                         kind: ViolationKind::Value,
                         token: Some(t.id),
                         rule: None,
@@ -640,6 +658,7 @@ impl Checker<'_> {
                             Err(e) => {
                                 args.push(Arg::TooOpen);
                                 self.out.push(Violation {
+                                    resource: None,
                                     kind: ViolationKind::Value,
                                     token: Some(t.id),
                                     rule: None,
@@ -659,6 +678,7 @@ impl Checker<'_> {
                     };
                 if t.controllability != want {
                     self.out.push(Violation {
+                        resource: None,
                         kind: ViolationKind::Value,
                         token: Some(t.id),
                         rule: None,
@@ -683,6 +703,7 @@ impl Checker<'_> {
                 ] {
                     if stored != implied {
                         self.out.push(Violation {
+                            resource: None,
                             kind: ViolationKind::Window,
                             token: Some(t.id),
                             rule: None,
@@ -707,6 +728,7 @@ impl Checker<'_> {
                     Controllability::Controllable => {
                         if !self.dist.entails(t.start, t.end, val.duration) {
                             self.out.push(Violation {
+                                resource: None,
                                 kind: ViolationKind::Duration,
                                 token: Some(t.id),
                                 rule: Some(val.name.clone()),
@@ -720,6 +742,7 @@ impl Checker<'_> {
                         }
                         if contingent.is_some() {
                             self.out.push(Violation {
+                                resource: None,
                                 kind: ViolationKind::Duration,
                                 token: Some(t.id),
                                 rule: None,
@@ -775,6 +798,7 @@ impl Checker<'_> {
                             Some(c) if c.activation == t.start && c.bounds == expected => {}
                             Some(c) if from_origin(c) => {}
                             Some(c) => self.out.push(Violation {
+ resource: None,
                                 kind: ViolationKind::Duration,
                                 token: Some(t.id),
                                 rule: Some(val.name.clone()),
@@ -787,6 +811,7 @@ impl Checker<'_> {
                                 ),
                             }),
                             None => self.out.push(Violation {
+ resource: None,
                                 kind: ViolationKind::Duration,
                                 token: Some(t.id),
                                 rule: Some(val.name.clone()),
@@ -801,7 +826,7 @@ impl Checker<'_> {
 
     fn successions(&mut self) {
         let d = self.domain;
-        for tl in &self.plan.timelines {
+        for tl in self.plan.timelines.iter().filter(|t| t.resource.is_none()) {
             for pair in tl.tokens.windows(2) {
                 let (a, b) = (pair[0].id.0 as usize, pair[1].id.0 as usize);
                 let (Some(va), Some(vb)) = (self.val_of[a], self.val_of[b]) else {
@@ -815,6 +840,7 @@ impl Checker<'_> {
                         .map(|t| d.values[t.to].name.as_str())
                         .collect();
                     self.out.push(Violation {
+                        resource: None,
                         kind: ViolationKind::Succession,
                         token: Some(pair[1].id),
                         rule: Some(rule),
@@ -839,6 +865,7 @@ impl Checker<'_> {
                     };
                     if let Err(msg) = holds(self.domain, c, &get) {
                         self.out.push(Violation {
+                            resource: None,
                             kind: ViolationKind::Succession,
                             token: Some(pair[1].id),
                             rule: Some(rule.clone()),
@@ -909,6 +936,7 @@ impl Checker<'_> {
             if !ok {
                 let t = self.tok(id);
                 self.out.push(Violation {
+                    resource: None,
                     kind: ViolationKind::Synchronization,
                     token: Some(TokenId(id as u32)),
                     rule: Some(rule_name),
@@ -1074,6 +1102,7 @@ impl Checker<'_> {
                 .map(|&j| format!("#{j} {}", self.tok(j).display_value()))
                 .collect();
             self.out.push(Violation {
+                resource: None,
                 kind: ViolationKind::Problem,
                 token: None,
                 rule: None,
@@ -1091,6 +1120,7 @@ impl Checker<'_> {
             let pid = ptoks[deepest.0.min(ptoks.len() - 1)];
             let pt = &self.problem.tokens[pid];
             self.out.push(Violation {
+ resource: None,
                 kind: ViolationKind::Problem,
                 token: None,
                 rule: Some(pt.label.clone()),
