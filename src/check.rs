@@ -18,7 +18,9 @@ use serde::Serialize;
 use domain_lang::diagnostic::Span;
 use domain_lang::diagnostic::{self, SourceFile};
 use domain_lang::lower::{analyze, Diagnostics};
-use domain_lang::model::{Controllability, ControllabilitySource, Domain, Problem, TokenKind};
+use domain_lang::model::{
+    ComponentKind, Controllability, ControllabilitySource, Domain, Problem, TokenKind,
+};
 
 use crate::reachability::Reachability;
 
@@ -93,8 +95,8 @@ pub struct DomainSummary {
     pub uncontrollable_values: Vec<String>,
     /// External timelines, as `Component.timeline`.
     pub external_timelines: Vec<String>,
-    /// Resource component types (accepted, but not supported by the planner).
-    pub resource_types: Vec<String>,
+    /// Resource timelines with their levels, in timeline order.
+    pub resources: Vec<ResourceRow>,
     /// Who decides what, and why ([`ControllabilityTable`]).
     pub controllability: ControllabilityTable,
 }
@@ -134,6 +136,29 @@ pub struct TimelineTag {
     /// The tag that decides (`uncontrollable`, `external`, `trex_external`).
     pub tag: String,
     /// Where the tag is written, `file:line:col`.
+    pub at: String,
+}
+
+/// One resource timeline: its kind and levels (PLATINUm's defaults resolved:
+/// [`domain_lang::model::ComponentKind::resource_levels`]).
+#[derive(Clone, Debug, PartialEq, Eq, Serialize)]
+pub struct ResourceRow {
+    /// `Component.timeline`.
+    pub timeline: String,
+    /// The component type.
+    pub component_type: String,
+    /// `"renewable"` or `"consumable"`.
+    pub kind: &'static str,
+    /// Lowest level allowed.
+    pub min: i64,
+    /// Highest level allowed (a renewable's capacity).
+    pub max: i64,
+    /// Level at the origin.
+    pub initial: i64,
+    /// Whether the source states the initial level (a consumable's third number); otherwise
+    /// it is PLATINUm's default, the maximum.
+    pub initial_given: bool,
+    /// Where the component type is declared, `file:line:col`.
     pub at: String,
 }
 
@@ -301,13 +326,63 @@ fn summarize_domain(d: &Domain, file: &SourceFile) -> DomainSummary {
             .filter(|&t| d.timelines[t].external)
             .map(|t| d.timeline_name(t))
             .collect(),
-        resource_types: d
-            .component_types
-            .iter()
-            .filter(|t| t.kind.is_resource())
-            .map(|t| t.name.clone())
-            .collect(),
+        resources: resource_rows(d, file),
     }
+}
+
+fn resource_rows(d: &Domain, file: &SourceFile) -> Vec<ResourceRow> {
+    d.timelines
+        .ids()
+        .filter_map(|t| {
+            let ty = &d.component_types[d.timeline_type(t)];
+            let (min, max, initial) = ty.kind.resource_levels()?;
+            let (kind, initial_given) = match ty.kind {
+                ComponentKind::ConsumableResource { initial, .. } => {
+                    ("consumable", initial.is_some())
+                }
+                _ => ("renewable", true),
+            };
+            Some(ResourceRow {
+                timeline: d.timeline_name(t),
+                component_type: ty.name.clone(),
+                kind,
+                min,
+                max,
+                initial,
+                initial_given,
+                at: at(file, ty.span),
+            })
+        })
+        .collect()
+}
+
+/// One line per resource timeline:
+/// `    Battery.level  consumable  levels [5, 35], initially 35 (…)  (d.ddl:4:31)`.
+fn render_resources(rows: &[ResourceRow]) -> String {
+    if rows.is_empty() {
+        return String::new();
+    }
+    let width = rows.iter().map(|r| r.timeline.len()).max().unwrap_or(0);
+    let mut out = "  resources:\n".to_string();
+    for r in rows {
+        let what = match (r.kind, r.initial_given) {
+            ("renewable", _) => format!(
+                "capacity {}: requirements hold at most {} units at once",
+                r.max,
+                r.max - r.min
+            ),
+            (_, true) => format!("levels [{}, {}], initially {}", r.min, r.max, r.initial),
+            (_, false) => format!(
+                "levels [{}, {}], initially {} (the maximum: no initial level given)",
+                r.min, r.max, r.initial
+            ),
+        };
+        out += &format!(
+            "    {:width$}  {:10}  {what}  ({})\n",
+            r.timeline, r.kind, r.at
+        );
+    }
+    out
 }
 
 fn summarize_problem(p: &Problem) -> ProblemSummary {
@@ -390,12 +465,7 @@ pub fn render_text(r: &CheckReport) -> String {
         );
         out += &format!("  external timelines: {}\n", list(&d.external_timelines));
         out += &render_controllability(&d.controllability);
-        if !d.resource_types.is_empty() {
-            out += &format!(
-                "  resource types (not supported by the planner): {}\n",
-                list(&d.resource_types)
-            );
-        }
+        out += &render_resources(&d.resources);
     }
     if let Some(p) = &r.problem {
         out += &format!(

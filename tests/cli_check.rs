@@ -576,3 +576,83 @@ fn a_contradictory_rule_is_a_warning_and_only_its_uses_fail() {
     ]);
     assert_eq!(o.status.code(), Some(1), "no plan: {}", stdout(&o));
 }
+
+const RESOURCES: &str = "DOMAIN R { TEMPORAL_MODULE t = [0, 100], 100;
+  COMP_TYPE RenewableResource PowerT (10)
+  COMP_TYPE ConsumableResource BatteryT (5, 35)
+  COMP_TYPE ConsumableResource TankT (0, 30, 12)
+  COMP_TYPE SingletonStateVariable RoverT (Idle(), Work()) {
+    VALUE Idle() [1, +INF] MEETS { Work(); }  VALUE Work() [2, 5] MEETS { Idle(); } }
+  COMPONENT Power {FLEXIBLE p(primitive)} : PowerT;
+  COMPONENT Battery {ESTA_LIGHT_MAX_CONSUMPTION level(trex_external)} : BatteryT;
+  COMPONENT Tank {FLEXIBLE fuel(primitive)} : TankT;
+  COMPONENT Rover {FLEXIBLE r(functional)} : RoverT;
+  SYNCHRONIZE Rover.r { VALUE Work() {
+    cd0 Power.p.REQUIREMENT(?w = 4); cd1 Battery.level.CONSUMPTION(?e);
+    EQUALS cd0; DURING [0, +INF] [0, +INF] cd1; ?e = 3; } }
+  SYNCHRONIZE Battery.level { VALUE PRODUCTION(?q) {
+    cd0 Rover.r.Idle(); DURING [0, +INF] [0, +INF] cd0; ?q <= 30; } } }
+";
+
+/// Resources are listed with their levels (PLATINUm's defaults resolved), not as unsupported;
+/// a tag on a resource timeline is reported and ignored (no delegated row).
+#[test]
+fn resources_are_listed_with_their_levels() {
+    let d = write("cli_check_resources", "r.ddl", RESOURCES);
+    let o = keen(&["check", "--domain", &d]);
+    let out = stdout(&o);
+    assert_eq!(o.status.code(), Some(0), "{out}");
+    assert!(!out.contains("not supported"), "{out}");
+    assert!(!out.contains("W0414"), "{out}");
+    assert!(out.contains("warning[W0210]"), "{out}");
+    assert!(!out.contains("delegated"), "{out}");
+    let lines: Vec<String> = out
+        .lines()
+        .map(|l| l.split_whitespace().collect::<Vec<_>>().join(" "))
+        .collect();
+    for row in [
+        "Power.p renewable capacity 10: requirements hold at most 10 units at once (",
+        "Battery.level consumable levels [5, 35], initially 35 (the maximum: no initial level given) (",
+        "Tank.fuel consumable levels [0, 30], initially 12 (",
+    ] {
+        assert!(
+            lines.iter().any(|l| l.starts_with(row)),
+            "missing {row:?} in\n{out}"
+        );
+    }
+    let o = keen(&["check", "--domain", &d, "--format", "json"]);
+    let j: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let rows = j["domain"]["resources"].as_array().unwrap();
+    assert_eq!(rows.len(), 3, "{rows:?}");
+    let levels = |r: &serde_json::Value| (r["min"].clone(), r["max"].clone(), r["initial"].clone());
+    assert_eq!(levels(&rows[0]), (0.into(), 10.into(), 10.into()));
+    assert_eq!(rows[1]["timeline"], "Battery.level");
+    assert_eq!(rows[1]["kind"], "consumable");
+    assert_eq!(rows[1]["initial_given"], false);
+    assert_eq!(levels(&rows[1]), (5.into(), 35.into(), 35.into()));
+    assert_eq!(levels(&rows[2]), (0.into(), 30.into(), 12.into()));
+    assert_eq!(rows[2]["initial_given"], true);
+    assert!(
+        rows[2]["at"].as_str().unwrap().ends_with("r.ddl:4:32"),
+        "{rows:?}"
+    );
+    assert_eq!(j["domain"]["external_timelines"], serde_json::json!([]));
+}
+
+/// `ddl3__test`, the corpus's resource example, is valid with both resources listed.
+#[test]
+fn the_corpus_resource_example_is_listed() {
+    let Some(dir) = corpus("ddl3") else { return };
+    let (d, p) = (dir.join("ddl3__test.ddl"), dir.join("ddl3__test.pdl"));
+    let o = keen(&[
+        "check",
+        "--domain",
+        d.to_str().unwrap(),
+        "--problem",
+        p.to_str().unwrap(),
+    ]);
+    let out = stdout(&o);
+    assert_eq!(o.status.code(), Some(0), "{out}");
+    assert!(out.contains("Energy.profile"), "{out}");
+    assert!(out.contains("levels [5, 35], initially 35"), "{out}");
+}
