@@ -158,11 +158,9 @@ fn a_full_battery_takes_a_production_only_after_a_consumption() {
     let plan = found(&domain(5, 5, "(0, 10)", GIVE, drain5), &problem(FREE, FREE));
     assert!(ordered_by_resource(&plan, "resource Battery.level"));
     assert_eq!(tokens(&plan, "Battery.level").len(), 2);
-    // With a drain of 4 the return overflows by 1 whatever the order: the search adds a
-    // consumption of at least 1 before it (a resolver the issue asks for).
-    let plan = found(&domain(5, 5, "(0, 10)", GIVE, DRAIN), &problem(FREE, FREE));
-    let battery = tokens(&plan, "Battery.level");
-    assert_eq!(battery.len(), 3, "{battery:#?}");
+    // With a drain of 4 the return overflows by 1 whatever the order, and nothing in the
+    // domain makes a consumption that would take the excess (an added activity needs a cause).
+    exhausted(&domain(5, 5, "(0, 10)", GIVE, DRAIN), &problem(FREE, FREE));
 }
 
 #[test]

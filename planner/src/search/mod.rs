@@ -406,6 +406,9 @@ struct State {
     /// Per timeline: the activities the search added to resolve resource flaws (empty when
     /// the domain has no resource).
     added: Vec<u32>,
+    /// No resource flaw at the last check, and no activity since: constraints only remove
+    /// schedules and amounts only narrow, so the resources stay safe without a new check.
+    resources_safe: bool,
 }
 
 enum Stop {
@@ -646,26 +649,36 @@ fn post_to(stn: &mut Stn, x: u32, y: u32, b: Interval) -> Result<bool, Stop> {
     Ok(true)
 }
 
-/// The range network's distances, computed once per source point and flaw detection.
-struct RangeDistances<'a> {
-    stn: &'a Stn,
-    rows: std::cell::RefCell<std::collections::HashMap<u32, Vec<Option<i64>>>>,
-    error: std::cell::Cell<bool>,
+/// The range network's distances from every activity's start and end, computed at once per
+/// flaw detection.
+struct RangeDistances {
+    /// Per search point: its row in `rows`, when it is an activity's point.
+    row_of: Vec<Option<u32>>,
+    rows: Vec<Vec<Option<i64>>>,
 }
 
-impl resource::Distances for RangeDistances<'_> {
+impl RangeDistances {
+    fn new(stn: &Stn, points: &[u32]) -> Result<Self, Stop> {
+        let mut row_of = vec![None; stn.len()];
+        let mut sources = Vec::new();
+        for &p in points {
+            if row_of[p as usize].is_none() {
+                row_of[p as usize] = Some(sources.len() as u32);
+                sources.push(temporal::TimePointId(p));
+            }
+        }
+        let rows = stn
+            .latest_from(&sources)
+            .map_err(|e| Stop::Error(PlanningError::Temporal(e.to_string())))?;
+        Ok(RangeDistances { row_of, rows })
+    }
+}
+
+impl resource::Distances for RangeDistances {
+    /// Only asked from activities' points (the rows computed).
     fn d(&self, x: u32, y: u32) -> Option<i64> {
-        let mut rows = self.rows.borrow_mut();
-        let row = rows.entry(x).or_insert_with(|| {
-            self.stn
-                .latest(temporal::TimePointId(x))
-                .unwrap_or_else(|_| {
-                    // An overflow in the distances: the caller reports it.
-                    self.error.set(true);
-                    Vec::new()
-                })
-        });
-        row.get(y as usize).copied().flatten()
+        let row = self.row_of.get(x as usize).copied().flatten()?;
+        self.rows[row as usize].get(y as usize).copied().flatten()
     }
 }
 
@@ -886,6 +899,7 @@ impl Search<'_> {
             } else {
                 Vec::new()
             },
+            resources_safe: false,
         };
         let o = self.new_point(&mut st);
         debug_assert_eq!(o, ORIGIN);
@@ -1228,7 +1242,7 @@ impl Search<'_> {
                 } => self.target(st, trigger, rule, assigned, created),
             };
         }
-        if let Some(fixes) = self.resource_flaw(&st)? {
+        if let Some(fixes) = self.resource_flaw(&mut st)? {
             let alts = fixes.into_iter().map(Alt::Resource).collect();
             return Ok(Expand::Choose(st, alts));
         }
@@ -1310,25 +1324,24 @@ impl Search<'_> {
         }
         Rc::make_mut(&mut st.seq[tl]).push(t);
         st.toks[t as usize].placed = true;
+        st.resources_safe = false;
         st.agenda.push_front(Flaw::Justify(t));
         Ok(Expand::Next(st))
     }
 
     /// The resource flaw with the fewest resolvers (module docs, *Resources*), over every
     /// resource timeline; `None` when every resource is safe in every schedule.
-    fn resource_flaw(&mut self, st: &State) -> Result<Option<Vec<resource::Fix>>, Stop> {
-        if !self.levels.iter().any(Option::is_some) {
+    fn resource_flaw(&mut self, st: &mut State) -> Result<Option<Vec<resource::Fix>>, Stop> {
+        if st.resources_safe || !self.levels.iter().any(Option::is_some) {
             return Ok(None);
         }
-        let dist = RangeDistances {
-            stn: self.rstn.as_ref().unwrap_or(&self.stn),
-            rows: Default::default(),
-            error: Default::default(),
-        };
         let mut work = RESOURCE_WORK;
         let mut best: Option<Vec<resource::Fix>> = None;
+        let mut all: Vec<(usize, Vec<resource::Activity>)> = Vec::new();
         for (tl, lv) in self.levels.iter().enumerate() {
-            let Some((levels, _)) = lv else { continue };
+            if lv.is_none() {
+                continue;
+            }
             let acts: Vec<resource::Activity> = st.seq[tl]
                 .iter()
                 .filter_map(|&t| {
@@ -1349,26 +1362,45 @@ impl Search<'_> {
                     })
                 })
                 .collect();
+            all.push((tl, acts));
+        }
+        let points: Vec<u32> = all
+            .iter()
+            .flat_map(|(_, acts)| acts.iter().flat_map(|a| [a.start, a.end]))
+            .collect();
+        let dist = RangeDistances::new(self.rstn.as_ref().unwrap_or(&self.stn), &points)?;
+        for (tl, acts) in all {
+            let Some((levels, _)) = &self.levels[tl] else {
+                continue;
+            };
             // The search space's bound: no more added activities than the rules and the
             // problem put there.
             let added = st.added[tl] as usize;
-            let may_add = added < acts.len().saturating_sub(added);
+            let bound = added < acts.len().saturating_sub(added);
+            let caused = |name: &str| {
+                let tlid = TimelineId::from_index(tl);
+                self.d.timeline_values(tlid).iter().any(|&v| {
+                    self.d.values[v].name == name && self.d.synchronization(tlid, v).is_some()
+                })
+            };
+            let may_add = resource::Addable {
+                production: bound && caused("PRODUCTION"),
+                consumption: bound && caused("CONSUMPTION"),
+            };
             let found = resource::flaw(*levels, &acts, &dist, may_add, &mut work)
                 .map_err(|_| Stop::Limit("resource flaw detection work limit"))?;
-            if dist.error.get() {
-                return Err(Stop::Error(PlanningError::Temporal(
-                    "overflow in the range network's distances".into(),
-                )));
-            }
             if let Some(f) = found {
                 if best.as_ref().is_none_or(|b| f.len() < b.len()) {
                     best = Some(f);
                 }
             }
         }
-        if let Some(b) = &mut best {
-            self.stats.resource_flaws += 1;
-            self.order(b);
+        match &mut best {
+            Some(b) => {
+                self.stats.resource_flaws += 1;
+                self.order(b);
+            }
+            None => st.resources_safe = true,
         }
         Ok(best)
     }

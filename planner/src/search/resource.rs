@@ -20,11 +20,13 @@
 //!   production (`initial + Σ hi(p′) − Σ lo(q)` over the productions that may end at or
 //!   before it and the consumptions that start at or before it in every schedule) against the
 //!   maximum. Events of one instant apply together, so "at or before" includes the instant.
-//!   Resolvers: move a consumption strictly after `c` (or a production strictly after the
-//!   overflowing one), move a production before `c` (a consumption before the production),
-//!   narrow an open amount, or add a new production before `c` (a consumption before the
-//!   production) with at least the missing amount: it is justified like any planned token,
-//!   so a `PRODUCTION` triggers its synchronizations (the `Recharge` that makes it).
+//!   Resolvers, in this order: narrow an open amount (an amount left open is the search's
+//!   to choose), move a production before `c` (a consumption before the production) or a
+//!   consumption strictly after `c` (a production strictly after the overflowing one), or add
+//!   a new production before `c` (a consumption before the production) with at least the
+//!   missing amount, when the domain says what makes one (see [`Addable`]): it is justified
+//!   like any planned token, so a `PRODUCTION` triggers its synchronizations (the `Recharge`
+//!   that makes it).
 //!
 //! Amounts not yet bound count at their worst end (the largest for what takes, the smallest
 //! for what gives); the leaf grounds each within its bounds, so the plan stays safe.
@@ -91,6 +93,15 @@ pub(super) enum Fix {
     },
 }
 
+/// Which activities the search may still add to a resource: only those the domain says what
+/// makes (a synchronization on the value: a `PRODUCTION` made by a `Recharge`), since an
+/// activity with no cause would be energy from nowhere, and within the search space's bound.
+#[derive(Clone, Copy, Debug, Default)]
+pub(super) struct Addable {
+    pub production: bool,
+    pub consumption: bool,
+}
+
 /// `d(x, y)`: the greatest `y − x` the network allows, `None` for unbounded.
 pub(super) trait Distances {
     fn d(&self, x: u32, y: u32) -> Option<i64>;
@@ -111,13 +122,12 @@ fn can_order<D: Distances>(dist: &D, x: u32, y: u32, gap: i64) -> bool {
 pub(super) struct TooHard;
 
 /// The flaw with the fewest resolvers among the resource's activities, as its resolvers, most
-/// promising first; `Ok(None)` when the resource is safe in every schedule. `may_add`: whether
-/// the search may still add an activity to this resource (the bound of the search space).
+/// promising first; `Ok(None)` when the resource is safe in every schedule.
 pub(super) fn flaw<D: Distances>(
     levels: Levels,
     acts: &[Activity],
     dist: &D,
-    may_add: bool,
+    may_add: Addable,
     work: &mut u64,
 ) -> Result<Option<Vec<Fix>>, TooHard> {
     let mut flaws: Vec<Vec<Fix>> = Vec::new();
@@ -272,7 +282,7 @@ fn underflow<D: Distances>(
     acts: &[Activity],
     i: usize,
     dist: &D,
-    may_add: bool,
+    may_add: Addable,
 ) -> Option<Vec<Fix>> {
     let c = &acts[i];
     let at = c.event();
@@ -292,6 +302,19 @@ fn underflow<D: Distances>(
     }
     let mut fixes = Vec::new();
     for a in acts {
+        let counted = match a.kind {
+            ActivityKind::Production => always_le(dist, a.event(), at),
+            ActivityKind::Consumption => may_before(a),
+            ActivityKind::Requirement => false,
+        };
+        if counted {
+            fixes.extend(match a.kind {
+                ActivityKind::Production => raise(a, deficit),
+                _ => lower(a, deficit),
+            });
+        }
+    }
+    for a in acts {
         let e = a.event();
         match a.kind {
             ActivityKind::Production if !always_le(dist, e, at) && can_order(dist, e, at, 0) => {
@@ -305,25 +328,13 @@ fn underflow<D: Distances>(
             _ => {}
         }
     }
-    for a in acts {
-        let counted = match a.kind {
-            ActivityKind::Production => always_le(dist, a.event(), at),
-            ActivityKind::Consumption => may_before(a),
-            ActivityKind::Requirement => false,
-        };
-        if counted {
-            fixes.extend(match a.kind {
-                ActivityKind::Production => raise(a, deficit),
-                _ => lower(a, deficit),
-            });
-        }
-    }
-    if may_add && deficit <= levels.max - levels.min {
+    // One activity may not cover it all: the flaw is found again, and another added.
+    if may_add.production && levels.max > levels.min {
         fixes.push(Fix::Add {
             kind: ActivityKind::Production,
             before: c.tok,
             before_end: false,
-            least: deficit,
+            least: deficit.min(levels.max - levels.min),
         });
     }
     Some(fixes)
@@ -335,7 +346,7 @@ fn overflow<D: Distances>(
     acts: &[Activity],
     i: usize,
     dist: &D,
-    may_add: bool,
+    may_add: Addable,
 ) -> Option<Vec<Fix>> {
     let p = &acts[i];
     let at = p.event();
@@ -354,6 +365,17 @@ fn overflow<D: Distances>(
     }
     let mut fixes = Vec::new();
     for a in acts {
+        match a.kind {
+            ActivityKind::Production if a.tok == p.tok || may_before(a) => {
+                fixes.extend(lower(a, excess));
+            }
+            ActivityKind::Consumption if always_le(dist, a.event(), at) => {
+                fixes.extend(raise(a, excess));
+            }
+            _ => {}
+        }
+    }
+    for a in acts {
         let e = a.event();
         match a.kind {
             ActivityKind::Consumption if !always_le(dist, e, at) && can_order(dist, e, at, 0) => {
@@ -367,23 +389,12 @@ fn overflow<D: Distances>(
             _ => {}
         }
     }
-    for a in acts {
-        match a.kind {
-            ActivityKind::Production if a.tok == p.tok || may_before(a) => {
-                fixes.extend(lower(a, excess));
-            }
-            ActivityKind::Consumption if always_le(dist, a.event(), at) => {
-                fixes.extend(raise(a, excess));
-            }
-            _ => {}
-        }
-    }
-    if may_add && excess <= levels.max - levels.min {
+    if may_add.consumption && levels.max > levels.min {
         fixes.push(Fix::Add {
             kind: ActivityKind::Consumption,
             before: p.tok,
             before_end: true,
-            least: excess,
+            least: excess.min(levels.max - levels.min),
         });
     }
     Some(fixes)

@@ -200,15 +200,10 @@ impl Stn {
         self.trail.push(Undo::Edge);
     }
 
-    /// Shortest distances from `source` (forward) or to `source` (backward); `None` is +∞.
-    fn distances(
-        &self,
-        source: TimePointId,
-        backward: bool,
-    ) -> Result<Vec<Option<i64>>, TemporalError> {
-        self.check_id(source)?;
-        let n = self.names.len();
-        let mut adj: Vec<Vec<(u32, i64)>> = vec![Vec::new(); n];
+    /// The edges as adjacency lists, forward or backward, keeping the tightest of parallel
+    /// edges (the trail keeps every edge ever added, many of them implied).
+    fn adjacency(&self, backward: bool) -> Vec<Vec<(u32, i64)>> {
+        let mut adj: Vec<Vec<(u32, i64)>> = vec![Vec::new(); self.names.len()];
         for e in &self.edges {
             if backward {
                 adj[e.to as usize].push((e.from, e.weight));
@@ -216,6 +211,45 @@ impl Stn {
                 adj[e.from as usize].push((e.to, e.weight));
             }
         }
+        for list in &mut adj {
+            list.sort_unstable();
+            list.dedup_by_key(|(to, _)| *to);
+        }
+        adj
+    }
+
+    /// Shortest distances from `source` (forward) or to `source` (backward); `None` is +∞.
+    fn distances(
+        &self,
+        source: TimePointId,
+        backward: bool,
+    ) -> Result<Vec<Option<i64>>, TemporalError> {
+        self.check_id(source)?;
+        self.distances_over(&self.adjacency(backward), source, backward)
+    }
+
+    /// [`Stn::latest`] from each of `sources`, sharing one adjacency: many sources at once.
+    pub fn latest_from(
+        &self,
+        sources: &[TimePointId],
+    ) -> Result<Vec<Vec<Option<i64>>>, TemporalError> {
+        let adj = self.adjacency(false);
+        sources
+            .iter()
+            .map(|&s| {
+                self.check_id(s)?;
+                self.distances_over(&adj, s, false)
+            })
+            .collect()
+    }
+
+    fn distances_over(
+        &self,
+        adj: &[Vec<(u32, i64)>],
+        source: TimePointId,
+        backward: bool,
+    ) -> Result<Vec<Option<i64>>, TemporalError> {
+        let n = self.names.len();
         // Reduced costs w + π(from) − π(to) ≥ 0 (sign flipped when walking backward).
         let sign = if backward { -1 } else { 1 };
         let pi = |z: u32| sign * self.potential[z as usize];
