@@ -28,7 +28,8 @@
 //!   edges are, so nature never gets to execute a controllable point through a StateVar edge;
 //!   the controller's move at a wrong duration sets `bad` instead.
 //! - **Observer**: `OK` and `Error`, all edges uncontrollable, to `Error` on `viol?`, on
-//!   `bad == 1`, and on every *watch* (below).
+//!   `bad == 1`, on every *watch* (below), and on a resource level out of its bounds
+//!   (*Resources*).
 //!
 //! Constraints. Each requirement `Y − X ∈ [l, u]` is two upper bounds `B − A ≤ w`
 //! (`(A, B, w) = (X, Y, u)` and `(Y, X, −l)` for finite bounds), each monitored as follows
@@ -52,7 +53,8 @@
 //! gains nothing. No plan window is ever imposed on nature.
 //!
 //! Query: `control: A[ !Observer.Error U (Observer.OK && bad == 0 && L_1.goal && … &&
-//! L_n.goal) ]` (`bad == 0` only with StateVars). Every monitor can fire on the move that
+//! L_n.goal) ]` (`bad == 0` only with StateVars; with resources also every level in its
+//! bounds). Every monitor can fire on the move that
 //! completes the plan: a `viol!` copy moves the Observer in the same move (`Observer.OK` in
 //! the goal), a StateVar sets `bad` in the same move (`bad == 0` in the goal: the Observer's
 //! `bad == 1` edge comes one move too late there), and a watch is strict (`x > w`), so it
@@ -68,7 +70,9 @@
 //! contingent link read as `[l, u]`, and `p → origin` of weight 0. Every complete play of a
 //! winning strategy satisfies every constraint (a violated one lets nature reach `Error`, or
 //! blocks the plan), hence every shortest-path distance `d(A, B)`. When the network is
-//! inconsistent (a negative cycle) no reduction applies.
+//! inconsistent (a negative cycle) no reduction applies. Resource levels (*Resources*) only
+//! add ways for nature to win, so a winning play still satisfies every constraint and the
+//! reductions stay exact with them.
 //! - **Implied guards** (`implied_guards`): a controllable point `Y` is guarded by
 //!   `t ∈ [−d(Y, origin), d(origin, Y)]`, by `c_lane ∈ [−d(Y, P), d(P, Y)]` for its lane
 //!   predecessor `P` (when those constants do not exceed the lane clock's others: a larger one
@@ -126,6 +130,77 @@
 //! lane predecessor is split off the same way, in both semantics (its token's duration, the
 //! requirement, holds by nature's links in a valid plan; the monitor fires where they let
 //! nature break the domain, as the StateVar would).
+//!
+//! # Resources
+//!
+//! A plan's resource timelines (the semantics is the doc comment of
+//! [`planner::plan::Resource`]: a `REQUIREMENT(a)` holds `a` units over `[start, end)`, a
+//! `CONSUMPTION(a)` takes `a` at its start, a `PRODUCTION(a)` adds `a` at its end; the level
+//! after all the events of an instant must lie in `[min, max]`) are not lanes: their tokens
+//! overlap. Their activities' start and end points are ordinary points of the network; a
+//! point that some state variable's lane executes (the same `TimePointId`, e.g. by `EQUALS`)
+//! carries the resource change on that lane's edges, and any other point gets the lane of its
+//! own that every point outside a lane gets (`pt<i>`: a controllable edge, or nature's with
+//! the contingent link's bounds), read with the clocks the reductions choose, so an activity on
+//! lane points costs no automaton and no clock. Each resource is one `int[lo, hi] lvl_<tl>`:
+//! the units held of a renewable (initially 0, bounds `[0, capacity]`), the level of a
+//! consumable (initially `initial`, bounds `[min, max]`). A point's edges (nominal and `viol!`
+//! copies alike) add its changes (`+a` at a requirement's start, `−a` at its end and at a
+//! consumption's start, `+a` at a production's end; changes of one point summed) and reset the
+//! one clock `z`. The declared range is `[min(min, initial + Σ negative changes), max(max,
+//! initial + Σ positive changes)]`: every subset of the changes, so every interleaving, stays in
+//! it (UPPAAL aborts on an out-of-range assignment), and the bounds are tested in guards only.
+//! The amount must be bound (the search grounds every amount at its leaf; an open one is
+//! refused: the game has no move that picks it). A requirement is read as holding from its
+//! start to its end *as executed*: one that ends strictly before it starts leaves the held
+//! units negative, which the check reports (every resource value has a positive domain
+//! duration, so only a malformed plan does that).
+//!
+//! The check. The Observer has, per resource, `OK -u-> Error { guard lvl < min && z > 0; }`
+//! and the same for `lvl > max`, and the goal requires every level in its bounds. *Exact:* if
+//! at some instant `τ` the level after all the changes of `τ` is out of bounds, then either the
+//! play ends at `τ` (the goal is false, the controller has not won) or time passes before the
+//! next change; then `z > 0` with the level still out, so nature may move to `Error` at once.
+//! Conversely `z > 0` means time passed since the last change, so the current level is the
+//! level after all the changes of that change's instant, out of bounds. A level that leaves
+//! its bounds and comes back within one instant (a requirement starting at `t` where another
+//! ends, in either order) is never seen by the Observer: all those moves happen at `z == 0`.
+//! The clock is needed: no other clock of the model is reset at every change (lane clocks are
+//! reset only where read, and resetting them would change what they measure), and the
+//! standard semantics' reaction delay does not order the changes of one real instant (below:
+//! they are applied at one tick, in any order of the game's moves).
+//!
+//! Standard semantics. The rewriting observes a point `X` at tick `X' = T·r(X) + δ(X)`,
+//! `r(X)` its real time in units (*Semantics*); a level is a function of the real times, and
+//! observation ticks order two events differently when a controllable `Y` runs between a
+//! contingent point's real time and its observation (applying nature's change when it is
+//! observed would, e.g., let the controller consume at the tick it sees a production that
+//! happened a tick earlier: wrongly DC, `tests/encode_resources.rs`). So every change of `X`
+//! applies at tick `X' + D − δ(X) = T·r(X) + D`, its real time shifted by the constant `D`:
+//! the order and the coincidences of the real times are those of the game's ticks, and the
+//! change is applied after `X` is observed, so the game knows it. With `D − δ(X) = 0` (every
+//! point with instantaneous reaction, nature's points of the deepest chains) that is `X`'s
+//! own edges (the origin's changes go into the initial value); otherwise the change goes on
+//! an *effect point* `fx<X>`, controllable, in a lane of its own, tied to `X` by the
+//! requirement `fx − X ∈ [D − δ(X), D − δ(X)]` (ticks, added after the rewriting), which the
+//! Observer monitors like any other (guard `x_X ≥ k`, watch `x_X > k`): the controller must
+//! execute it at exactly that tick, it has no choice there, and nothing else constrains it,
+//! so it changes nothing but where the levels change. The ε argument of
+//! [`planner::temporal::Semantics`] carries over: the resource conditions compare real times
+//! of two points (`r(Y) − r(X)` against 0), which are again of the form `a + cε` with
+//! `|c| ≤ D`. The strategy controller takes the effect points' moves as its own
+//! (`keen::exec`: they are no plan point).
+//!
+//! What the native route says. The native checkers read the temporal network only. A plan
+//! that is *resource-safe* (its bounds hold in every schedule, [`planner::plan::Resource`])
+//! and native DC is DC with resources (any temporal strategy keeps the bounds), and a plan
+//! that is not native DC is not DC with resources (the game with resources only gives nature
+//! more ways to win); the converse of the first fails: a plan that is not resource-safe may be
+//! DC with resources, by a controller that waits for nature before using the resource
+//! ([`crate::vv::resource_agreement`]).
+//!
+//! A plan without a resource timeline gives the model it gave before resources existed, byte
+//! for byte: no level, no `z`, no effect point.
 //!
 //! # Worked example
 //!
