@@ -11,7 +11,8 @@
 //! The validator requires, for a valid plan:
 //! - **horizon**: the plan's origin and horizon are the problem's; `N` is consistent;
 //! - **timelines**: one plan timeline per domain timeline (by `Component.timeline`), with the
-//!   same external flag; consecutive tokens share their time point (or are entailed equal);
+//!   same external flag (a resource's may be absent: no activity); consecutive tokens of a
+//!   state variable share their time point (or are entailed equal);
 //!   coverage follows the plan's `complete_timelines` (absent: `true`, the rule old plan files
 //!   were made under). With `false` (PLATINUm's rule, the planner's default), a planned
 //!   timeline's head and tail are open: its first start need not be at the origin nor its last
@@ -41,6 +42,13 @@
 //!   window within the filler value's duration of every start nature may give the filler;
 //! - **successions**: each next value is an allowed successor (`MEETS`) and the transition's
 //!   parameter constraints hold;
+//! - **resources** (`resource`, whose documentation has the argument): a timeline is a
+//!   resource exactly when its component is, with the domain's bounds; its tokens are
+//!   activities of that resource's kind with amounts in range, inside the horizon, and no
+//!   sequence (no succession, shared point or coverage rule); every bound holds in every
+//!   schedule of `N` at every instant, decided exactly as the heaviest cut of the activities'
+//!   events (a maximum-weight closure), the violation naming the activities, the amounts, the
+//!   level and the instants of a schedule that breaks it;
 //! - **synchronizations**: for each token of a planned timeline whose value triggers a
 //!   synchronization, except facts (given, not planned: PLATINUm expands goals only), *some*
 //!   rule and *some* assignment of its targets to distinct other tokens, never fillers

@@ -188,15 +188,13 @@ impl Build {
 
     /// The plan, its token ids in timeline order and its windows the network's.
     fn done(mut self) -> Plan {
-        let mut id = 0;
-        for t in self
+        let tokens = self
             .plan
             .timelines
             .iter_mut()
-            .flat_map(|t| t.tokens.iter_mut())
-        {
-            t.id = TokenId(id);
-            id += 1;
+            .flat_map(|t| t.tokens.iter_mut());
+        for (id, t) in tokens.enumerate() {
+            t.id = TokenId(id as u32);
         }
         self.plan
             .refresh_windows()
