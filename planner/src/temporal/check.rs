@@ -33,10 +33,27 @@ use super::{add, morris, rul, LinkRef, Stnu, TemporalError, TimePointId};
 /// 3. **Rewriting.** Each point `X` becomes `X'`, the tick at which `X` is observed
 ///    (`X' = T·X + δ(X)`). Each bound `Y − X ≤ w` (either half of a requirement or of a
 ///    rigid link) becomes `Y' − X' ≤ wT + δ(Y) − δ(X)`; each non-rigid link `(A, [l, u], C)`
-///    becomes the contingent link `(A', [lT + s, uT + s], C')`, `s = δ(C) − δ(A)` (`s = 1`:
-///    every rewritten lower bound is positive, as both algorithms need).
+///    becomes the contingent link `(A', [lT + s, uT + s], C')`, `s = δ(C) − δ(A)` (standard: `s = 1`,
+///    every rewritten lower bound is positive; with instantaneous reaction `s = 0`, and a
+///    lower bound 0 stays 0: see *Lower bounds 0* below).
 /// 4. The STNU is DC in the standard semantics iff the rewritten one is DC with
 ///    instantaneous reaction.
+///
+/// *Lower bounds 0.* With instantaneous reaction a link `(A, [0, u], C)` lets nature end it at
+/// the instant `A` is executed; within one instant the moves interleave as in the game (the
+/// controller executes `A`, nature executes `C`, the controller reacts), so the controller may
+/// still react to `C` at that instant. Morris 2014 and RUL⁻ are both stated for `0 < l`.
+/// Morris's rules need no change for `l = 0`: the lower-case rule (`A --c:l--> C --w--> X`,
+/// `w < 0`, gives `A --l+w--> X`: `X` precedes `C` by `|w|`, and `C` may come `l` after `A`)
+/// holds (`X` precedes `A` by `|w|`), and a wait is read off a whole extension path that
+/// starts with the upper-case edge, on which the link's own lower-case edge is unusable. RUL⁻
+/// does not hold there: its UPPER⁻ keeps of each wait only the ordinary `V ≥ A + min(u − v,
+/// l)`, which for `l = 0` forgets that `A` itself (or a point due by `A`'s instant) cannot
+/// wait for `C` (`ctg A C [0, 11]`, `req A C [-5, 5]`: RUL⁻ would say DC; nature picks 11).
+/// So such networks are decided by Morris's algorithm whichever algorithm is asked, and the
+/// [`Verdict`] names it. The verdicts are checked against the timed game on random networks
+/// with lower bounds 0 (`keen`'s `tests/cli_dc.rs`) and the dispatcher against adversarial
+/// natures (`planner/tests/stnu_zero_lower.rs`).
 ///
 /// *Proof sketch.* (a) Standard DC is ε-DC for some ε > 0 (decisions at `t` use only what
 /// happened by `t − ε`), and ε-DC implies ε'-DC for all ε' < ε (Hunsberger; Cimatti,
@@ -262,6 +279,7 @@ pub fn check_with(
     semantics: Semantics,
 ) -> Result<Verdict, TemporalError> {
     let mut net = Net::build(stnu, semantics)?;
+    let algorithm = applicable(&net, algorithm);
     let original = net.edges.len();
     let (dc, conflict) = match algorithm {
         Algorithm::Morris => match morris::morris(&mut net)? {
@@ -286,6 +304,17 @@ pub fn check_with(
     })
 }
 
+/// The algorithm that decides `net` as asked: RUL⁻ only where its rules hold, i.e. every
+/// contingent lower bound of the reduced graph is positive (see *Lower bounds 0* on
+/// [`Semantics`]); Morris's algorithm otherwise.
+fn applicable(net: &Net, asked: Algorithm) -> Algorithm {
+    if net.links.iter().any(|l| l.x == 0) {
+        Algorithm::Morris
+    } else {
+        asked
+    }
+}
+
 /// Only the verdict: no conflict is computed when the network is not DC (RUL⁻ keeps no path
 /// bookkeeping; [`check_with`] then runs Morris's algorithm for the explanation).
 pub fn is_dc(
@@ -294,7 +323,7 @@ pub fn is_dc(
     semantics: Semantics,
 ) -> Result<bool, TemporalError> {
     let mut net = Net::build(stnu, semantics)?;
-    match algorithm {
+    match applicable(&net, algorithm) {
         Algorithm::Morris => Ok(morris::morris(&mut net)?.is_none()),
         Algorithm::Rul => rul::rul(&mut net),
     }

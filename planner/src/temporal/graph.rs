@@ -42,7 +42,8 @@ pub(crate) struct Edge {
     pub why: Why,
 }
 
-/// A contingent link `(a, [x, y], c)` of the reduced graph, in ticks, `0 < x < y`.
+/// A contingent link `(a, [x, y], c)` of the reduced graph, in ticks, `0 ≤ x < y` (`x = 0`
+/// only with instantaneous reaction: see `Semantics` on lower bounds 0).
 #[derive(Clone, Copy, Debug)]
 pub(crate) struct CLink {
     pub a: u32,
@@ -151,13 +152,6 @@ impl Net {
             let shift = net.delay[c as usize] - net.delay[a as usize];
             let x = add(scale(l.lower, k)?, shift)?;
             let y = add(scale(l.upper, k)?, shift)?;
-            if x == 0 {
-                return Err(TemporalError::ZeroLowerBound(format!(
-                    "{} -> {}",
-                    stnu.name(l.activation),
-                    stnu.name(l.contingent)
-                )));
-            }
             let id = net.links.len() as u32;
             net.links.push(CLink { a, c, x, y });
             net.link_of[c as usize] = Some(id);

@@ -135,11 +135,6 @@ pub enum TemporalError {
     /// A cycle of contingent links (each contingent point activating the next).
     #[error("contingent links form a cycle through `{0}`")]
     ContingentCycle(String),
-    /// Instantaneous-reaction semantics needs positive contingent lower bounds.
-    #[error(
-        "contingent link {0}: lower bound 0 is not supported with instantaneous reaction (use the standard semantics)"
-    )]
-    ZeroLowerBound(String),
     /// The dispatcher keeps all-pairs distances (quadratic memory, cubic preparation).
     #[error("{0} time points are too many for the dispatcher (at most {MAX_DISPATCH_POINTS})")]
     TooLargeToDispatch(usize),
@@ -153,6 +148,44 @@ pub enum TemporalError {
         /// What.
         message: String,
     },
+}
+
+/// The origin's name: the CSTNU Tool's zero node `Z`.
+pub const ORIGIN: &str = "Z";
+
+/// The CSTNU Tool's convention on the origin (its `STNU.initAndCheck` adds the edges): every
+/// time point is at or after [`ORIGIN`]. Both readers apply it, so a network reads the same
+/// from either format and as the tool reads it.
+///
+/// Adds the requirement `Z → X ∈ [0, +inf]` for every point `X ≠ Z` that no requirement
+/// already keeps at or after `Z`. Contingent points get none: each follows its activation
+/// point, which is kept there itself. A network without `Z` is left alone: the tool adds a
+/// fresh `Z` before every point, which constrains nothing (any execution can start its
+/// clock at its first event). Returns how many requirements were added.
+pub fn after_origin(net: &mut Stnu) -> usize {
+    let Some(z) = net.time_point(ORIGIN) else {
+        return 0;
+    };
+    let mut held = vec![false; net.len()];
+    held[z.index()] = true;
+    for r in net.requirements() {
+        if r.from == z && r.lower.is_some_and(|l| l >= 0) {
+            held[r.to.index()] = true;
+        }
+        if r.to == z && r.upper.is_some_and(|u| u <= 0) {
+            held[r.from.index()] = true;
+        }
+    }
+    let mut added = 0;
+    for x in net.time_points().collect::<Vec<_>>() {
+        if held[x.index()] || net.contingent_link_of(x).is_some() {
+            continue;
+        }
+        net.add_requirement(z, x, Some(0), None)
+            .expect("both points belong to the network");
+        added += 1;
+    }
+    added
 }
 
 /// Checked addition of weights.

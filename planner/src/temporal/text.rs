@@ -6,8 +6,11 @@
 //! req A B [2, 5]             # requirement  B − A ∈ [2, 5]; bounds may be -inf / +inf
 //! ctg A C [1, 10]            # contingent link: nature picks C − A in [1, 10]
 //! ```
+//!
+//! As in the CSTNU Tool's files, a point named `Z` is the origin: every point is at or after
+//! it ([`super::after_origin`]). A file that declares no time point is refused.
 
-use super::{Position, Stnu, TemporalError, TimePointId};
+use super::{after_origin, Position, Stnu, TemporalError, TimePointId};
 
 struct Line<'a> {
     file: &'a str,
@@ -147,6 +150,14 @@ pub fn read_text(file: &str, input: &str) -> Result<Stnu, TemporalError> {
             }
         }
     }
+    if net.is_empty() {
+        return Err(TemporalError::Parse {
+            file: file.to_string(),
+            position: Position { line: 1, column: 1 },
+            message: "no time point: an empty file is not a network".into(),
+        });
+    }
+    after_origin(&mut net);
     Ok(net)
 }
 
