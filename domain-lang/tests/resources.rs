@@ -306,7 +306,6 @@ fn resource_facts_and_goals_lower_as_activities() {
             .find(|v| v.name == name)
             .unwrap_or_else(|| panic!("{name}"))
             .binding
-            .clone()
     };
     assert_eq!(bound("held"), Some(ParamValue::Number(4)));
     assert_eq!(bound("charge"), Some(ParamValue::Number(30)));
