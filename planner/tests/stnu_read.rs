@@ -313,3 +313,80 @@ fn both_writers_round_trip() {
         assert_eq!(dc(&g, sem), dc(&net, sem), "{sem}");
     }
 }
+
+/// `net` with its first point renamed `Z`, and optionally with the CSTNU Tool's origin edges
+/// written out (`X − Z ≥ 0` for every other point, contingent ones included, as
+/// `STNU.initAndCheck` adds them).
+fn with_origin(net: &Stnu, explicit: bool) -> Stnu {
+    let mut out = Stnu::new();
+    for x in net.time_points() {
+        let name = if x.index() == 0 { "Z" } else { net.name(x) };
+        out.add_time_point(name).unwrap();
+    }
+    for r in net.requirements() {
+        out.add_requirement(r.from, r.to, r.lower, r.upper).unwrap();
+    }
+    for c in net.contingents() {
+        out.add_contingent(c.activation, c.contingent, c.lower, c.upper)
+            .unwrap();
+    }
+    if explicit {
+        let z = out.time_point("Z").unwrap();
+        for x in out.time_points().skip(1).collect::<Vec<_>>() {
+            out.add_requirement(z, x, Some(0), None).unwrap();
+        }
+    }
+    out
+}
+
+/// 400 random small networks whose first point is `Z`, written as GraphML and read back:
+/// keen's verdict is the verdict of the network with the tool's origin edges, in both
+/// semantics. Without the convention (the network as drawn) some disagree, so the test can
+/// fail.
+#[test]
+fn random_networks_read_with_the_tools_origin() {
+    use planner::temporal::random::random_stnu;
+    use rand::{Rng, SeedableRng};
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(400);
+    let (mut agree, mut without, mut unwritable) = ([0; 2], [0; 2], 0);
+    let mut i = 0;
+    while i < 400 {
+        let (n, k, m) = (
+            rng.gen_range(2..=6),
+            rng.gen_range(0..=3),
+            rng.gen_range(1..=6),
+        );
+        let drawn = with_origin(&random_stnu(&mut rng, n, k, m, 6), false);
+        let tool = with_origin(&drawn, true);
+        let read = match read_graphml("random.stnu", &write_graphml(&drawn, "random")) {
+            Ok(read) => read,
+            Err(e) => {
+                // A requirement narrowing a link on its own pair: the tool's format has no
+                // place for it (`write_graphml`), and it makes the network not DC.
+                assert!(e.to_string().contains("a second edge"), "{e}");
+                for sem in [Semantics::InstantaneousReaction, Semantics::Standard] {
+                    assert!(!dc(&drawn, sem));
+                }
+                unwritable += 1;
+                continue;
+            }
+        };
+        i += 1;
+        for (j, sem) in [Semantics::InstantaneousReaction, Semantics::Standard]
+            .into_iter()
+            .enumerate()
+        {
+            let want = dc(&tool, sem);
+            agree[j] += usize::from(dc(&read, sem) == want);
+            without[j] += usize::from(dc(&drawn, sem) == want);
+            assert_eq!(dc(&read, sem), want, "#{i} {sem}\n{}", write_text(&drawn));
+        }
+    }
+    eprintln!(
+        "agree with Z first: {} / 400 instantaneous, {} / 400 standard; \
+         without the convention: {} / 400, {} / 400 ({unwritable} drawn networks not writable)",
+        agree[0], agree[1], without[0], without[1]
+    );
+    assert_eq!(agree, [400, 400]);
+    assert!(without[0] < 400 && without[1] < 400);
+}
