@@ -22,6 +22,8 @@
 mod brute;
 #[path = "support/plangen.rs"]
 mod plangen;
+#[path = "support/resgen.rs"]
+mod resgen;
 
 use std::cell::RefCell;
 use std::time::Instant;
@@ -90,6 +92,7 @@ fn net_of_stnu(s: &Stnu) -> Net {
                 upper: c.upper,
             })
             .collect(),
+        levels: Vec::new(),
     }
 }
 
@@ -392,6 +395,7 @@ fn brute_hand_solved_cases() {
         points,
         requirements,
         contingents,
+        levels: Vec::new(),
     };
     // X exactly at C: only an instantaneous reaction can do it
     // (tests/vv_stnu.rs::semantics_differ_on_reaction_at_the_same_instant).
@@ -895,4 +899,138 @@ fn defect3_observation_may_last_zero() {
             .unwrap_or_else(|e| panic!("O0 ending by {latest}: {e}"));
         assert_eq!((tally.plans, tally.dc[0]), (1, 1), "{tally:?}");
     }
+}
+
+/// The oracle's levels of a plan's resource timelines, read from the definition in
+/// `planner::plan::Resource` (the points are the plan's, as in `Plan::to_stnu`).
+fn levels_of(plan: &planner::plan::Plan) -> Vec<brute::Level> {
+    use planner::plan::{ActivityKind, Resource};
+    plan.timelines
+        .iter()
+        .filter_map(|tl| {
+            let (min, max, initial) = match tl.resource? {
+                Resource::Renewable { capacity } => (0, capacity, 0),
+                Resource::Consumable { min, max, initial } => (min, max, initial),
+            };
+            let mut changes = Vec::new();
+            for t in &tl.tokens {
+                let (a, _) = t.amount().expect("a bound amount");
+                let (s, e) = (t.start.index(), t.end.index());
+                match ActivityKind::of_value(&t.value).expect("an activity") {
+                    ActivityKind::Requirement => changes.extend([(s, a), (e, -a)]),
+                    ActivityKind::Consumption => changes.push((s, -a)),
+                    ActivityKind::Production => changes.push((e, a)),
+                }
+            }
+            Some(brute::Level {
+                min,
+                max,
+                initial,
+                changes,
+            })
+        })
+        .collect()
+}
+
+/// Random resource plans (`resgen::case`): the game's verdict (DC with resources) is the
+/// brute-force oracle's, in both semantics; a game is never won where the native check of
+/// the temporal network fails; a winning game's strategy keeps the levels on every simulated
+/// run.
+#[test]
+fn resource_plans_agree_with_the_brute_force_oracle() {
+    let t0 = Instant::now();
+    let domain = domain_lang::lower::load(
+        "DOMAIN R { TEMPORAL_MODULE temporal_module = [0, 100], 100; }",
+        None,
+    )
+    .expect("an empty domain")
+    .0;
+    let count = cases(300);
+    let tally = RefCell::new((0usize, 0usize, 0usize, 0usize));
+    let mut runner = TestRunner::new_with_rng(
+        Config {
+            cases: count,
+            failure_persistence: None,
+            max_shrink_iters: 500,
+            ..Config::default()
+        },
+        rng(),
+    );
+    let result = runner.run(&resgen::case(), |case| {
+        let plan = case.plan();
+        let stnu = plan.to_stnu().expect("an STNU").expect("bounded links");
+        let mut net = net_of_stnu(&stnu);
+        net.levels = levels_of(&plan);
+        let mut t = tally.borrow_mut();
+        t.0 += 1;
+        for sem in [Semantics::Standard, Semantics::InstantaneousReaction] {
+            let brute = match brute::decide(&net, brute_sem(sem), BRUTE_BUDGET) {
+                Ok(v) => v,
+                Err(BruteError::Budget(_) | BruteError::TooLarge(_)) => {
+                    t.1 += 1;
+                    continue;
+                }
+                Err(e) => return Err(TestCaseError::fail(format!("oracle: {e:?}"))),
+            };
+            let g = keen::vv::game_dc(&plan, &domain, sem, &game_opts(), 0)
+                .map_err(|e| TestCaseError::fail(format!("game: {e}")))?;
+            let game = match g.game {
+                Verdict::Winning => true,
+                Verdict::Losing => false,
+                Verdict::Unknown => {
+                    t.1 += 1;
+                    continue;
+                }
+            };
+            if game != brute {
+                return Err(TestCaseError::fail(format!(
+                    "{sem}: game {game}, brute force {brute}"
+                )));
+            }
+            let native = is_dc(&stnu, Algorithm::Rul, sem).expect("native check");
+            if game && !native {
+                return Err(TestCaseError::fail(format!(
+                    "{sem}: game won, native check of the network fails"
+                )));
+            }
+            t.2 += usize::from(game);
+            t.3 += usize::from(native && !game);
+            if game {
+                let c = Controller::strategy(plan.clone(), &domain, sem, &game_opts())
+                    .map_err(|e| TestCaseError::fail(format!("{sem}: controller: {e}")))?;
+                for nature in [Nature::Adversarial, Nature::Random] {
+                    let r = simulate(&c, nature, 8, 5);
+                    if r.violations > 0 {
+                        return Err(TestCaseError::fail(format!(
+                            "{sem}: the strategy broke the plan: {:?}",
+                            r.first_failure
+                        )));
+                    }
+                }
+            }
+        }
+        Ok(())
+    });
+    let (n, skipped, won, resources_decide) = tally.into_inner();
+    eprintln!(
+        "resource plans: {n} cases, {skipped} verdicts skipped (limits), {won} won, \
+         {resources_decide} lost only by the resources, in {:.1} s",
+        t0.elapsed().as_secs_f64()
+    );
+    if let Err(e) = result {
+        match e {
+            TestError::Fail(why, case) => {
+                panic!(
+                    "resource plans: disagreement (shrunk): {why}\n{case:?}\n{}",
+                    case.plan().to_json()
+                )
+            }
+            TestError::Abort(why) => panic!("resource plans: aborted: {why}"),
+        }
+    }
+    // Coverage: both outcomes occur, and the resources decide some of the lost games.
+    assert!(
+        won * 5 >= n && resources_decide * 10 >= n,
+        "{n} {won} {resources_decide}"
+    );
 }

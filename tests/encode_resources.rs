@@ -3,6 +3,9 @@
 //! (native DC and resource-safe implies game DC, not the converse), the per-run resource check
 //! of the simulator, and the exported model loading back with its level variables.
 
+#[path = "support/resgen.rs"]
+mod resgen;
+
 use domain_lang::model::Domain;
 use keen::encode::{export, EncodeOptions, ExportFormat, GameNet, Semantics};
 use keen::exec::{simulate, Controller, Nature};
@@ -27,102 +30,6 @@ const DDL: &str = "DOMAIN R {
 fn domain() -> Domain {
     let (d, _) = domain_lang::lower::load(DDL, None).expect("the domain loads");
     d
-}
-
-fn iv(lo: i64, hi: Option<i64>) -> Interval {
-    Interval::new(Bound::Finite(lo), hi.map_or(Bound::PosInf, Bound::Finite))
-}
-
-/// Builds a plan of resource activities, point by point.
-struct Build {
-    plan: Plan,
-}
-
-impl Build {
-    fn new(resources: &[(&str, Resource)]) -> Build {
-        let mut plan = Plan::new(0, 100);
-        for (name, r) in resources {
-            plan.timelines.push(Timeline {
-                component: (*name).into(),
-                name: "use".into(),
-                external: false,
-                resource: Some(*r),
-                tokens: Vec::new(),
-            });
-        }
-        Build { plan }
-    }
-
-    fn point(&mut self, name: &str, contingent: bool) -> TimePointId {
-        let net = &mut self.plan.network;
-        net.time_points.push(TimePoint {
-            name: name.into(),
-            contingent,
-        });
-        TimePointId(net.time_points.len() as u32 - 1)
-    }
-
-    /// `to − from ∈ [lo, hi]`.
-    fn req(&mut self, from: TimePointId, to: TimePointId, lo: i64, hi: Option<i64>) {
-        self.plan.network.requirements.push(RequirementLink {
-            from,
-            to,
-            bounds: iv(lo, hi),
-        });
-    }
-
-    /// An activity of `value(amount)` on timeline `tl` starting at `at ∈ [lo, hi]` from the
-    /// origin, lasting `dur` (nature's when `nature`); its start and end points.
-    fn activity(
-        &mut self,
-        tl: usize,
-        value: &str,
-        amount: i64,
-        at: (i64, Option<i64>),
-        dur: (i64, i64),
-        nature: bool,
-    ) -> (TimePointId, TimePointId) {
-        let id = self.plan.tokens().count() as u32;
-        let start = self.point(&format!("{value}{id}.start"), false);
-        let end = self.point(&format!("{value}{id}.end"), nature);
-        self.req(TimePointId::ORIGIN, start, at.0, at.1);
-        if nature {
-            self.plan.network.contingents.push(ContingentLink {
-                activation: start,
-                contingent: end,
-                bounds: iv(dur.0, Some(dur.1)),
-            });
-        } else {
-            self.req(start, end, dur.0, Some(dur.1));
-        }
-        // Ids are dense in timeline order: every earlier timeline is complete already.
-        assert!(self.plan.timelines[tl + 1..]
-            .iter()
-            .all(|t| t.tokens.is_empty()));
-        self.plan.timelines[tl].tokens.push(Token {
-            id: TokenId(id),
-            value: value.into(),
-            parameters: vec![ParamValue::Int(amount)],
-            controllability: if nature {
-                Controllability::Uncontrollable
-            } else {
-                Controllability::Controllable
-            },
-            role: TokenRole::Planned,
-            label: None,
-            start,
-            end,
-            start_window: iv(at.0, at.1.or(Some(100))),
-            end_window: iv(0, Some(100)),
-            duration: iv(dur.0, Some(dur.1)),
-        });
-        (start, end)
-    }
-
-    fn done(self) -> Plan {
-        self.plan.check_well_formed().expect("a well-formed plan");
-        self.plan
-    }
 }
 
 const ARM: (&str, Resource) = ("Arm", Resource::Renewable { capacity: 1 });

@@ -20,7 +20,9 @@
 //!   knowing nature's events of `t`. (Lower bounds 0 are refused here, as the native checker
 //!   refuses them.)
 //!
-//! The controller wins a play when every point is executed and every requirement holds.
+//! The controller wins a play when every point is executed and every requirement holds,
+//! and every resource level ([`Level`]) lies in its bounds at the end of every tick (after
+//! all the events of the instant, in any order).
 //! The network is DC iff the controller wins against every nature. Nature's moves are
 //! exhaustive (every tick within each link's bounds); the controller's moves are every subset
 //! of its unexecuted points at every tick.
@@ -94,7 +96,22 @@ pub struct Cont {
     pub upper: i64,
 }
 
-/// A network: points `0..points`, requirements and contingent links.
+/// A resource: a level that the points' executions change, which must lie in `[min, max]`
+/// after all the events of every tick (the semantics of `planner::plan::Resource`, read here
+/// from its definition: the level is a function of which points have happened).
+#[derive(Clone, Debug, Default, PartialEq, Eq)]
+pub struct Level {
+    /// Least level.
+    pub min: i64,
+    /// Greatest level.
+    pub max: i64,
+    /// Level before any event.
+    pub initial: i64,
+    /// `(point, change)`: the level changes by `change` when `point` happens.
+    pub changes: Vec<(usize, i64)>,
+}
+
+/// A network: points `0..points`, requirements and contingent links, and resource levels.
 #[derive(Clone, Debug, Default, PartialEq, Eq)]
 pub struct Net {
     /// Number of points.
@@ -103,6 +120,8 @@ pub struct Net {
     pub requirements: Vec<Req>,
     /// Contingent links.
     pub contingents: Vec<Cont>,
+    /// Resource levels (none for a plain STNU).
+    pub levels: Vec<Level>,
 }
 
 /// Why the oracle gives no verdict.
@@ -173,6 +192,7 @@ struct Game {
     memo: HashMap<State, bool>,
     in_progress: HashSet<State>,
     budget: usize,
+    levels: Vec<Level>,
 }
 
 impl Game {
@@ -215,6 +235,15 @@ impl Game {
         }
         let mut link = vec![None; n];
         let mut activates = vec![Vec::new(); n];
+        if net
+            .levels
+            .iter()
+            .any(|l| l.changes.iter().any(|&(p, _)| p >= n))
+        {
+            return Err(BruteError::Malformed(
+                "a level change at an unknown point".into(),
+            ));
+        }
         for c in &net.contingents {
             if c.activation >= n || c.contingent >= n || c.activation == c.contingent {
                 return Err(BruteError::Malformed("contingent link endpoints".into()));
@@ -255,6 +284,7 @@ impl Game {
             memo: HashMap::new(),
             in_progress: HashSet::new(),
             budget,
+            levels: net.levels.clone(),
         })
     }
 
@@ -433,8 +463,25 @@ impl Game {
         Ok(v)
     }
 
-    /// The end of a tick: done, or the next tick.
+    /// Every level after the events of `s`'s executed points lies in its bounds.
+    fn levels_hold(&self, s: &State) -> bool {
+        self.levels.iter().all(|l| {
+            let v = l.initial
+                + l.changes
+                    .iter()
+                    .filter(|&&(p, _)| Self::executed(s, p))
+                    .map(|&(_, d)| d)
+                    .sum::<i64>();
+            (l.min..=l.max).contains(&v)
+        })
+    }
+
+    /// The end of a tick: done, or the next tick. Every event of the tick has happened, so
+    /// the levels are those after the instant: out of bounds, the controller has lost.
     fn end_of_tick(&mut self, s: &State) -> Result<bool, BruteError> {
+        if !self.levels_hold(s) {
+            return Ok(false);
+        }
         if s.done == self.all {
             return Ok(true);
         }
