@@ -118,7 +118,8 @@
 //!
 //! **Flaws and resolvers**, in the order they are picked:
 //! 1. *placement* of an unscheduled token (a fact, goal, or expanded target): one branch per
-//!    open gap of its timeline, left to right (earliest first). Placing also posts the least
+//!    open gap of its timeline, left to right (earliest first; right to left for the tokens
+//!    that serve an activity added for a resource flaw, see *Resources*). Placing also posts the least
 //!    time the successor graph needs to go from the previous value to this one and on to the
 //!    next (zero for an allowed succession). Facts are placed first, then goals top-down in
 //!    the synchronization hierarchy (a goal whose rules pull in other timelines' tokens before
@@ -363,6 +364,11 @@ struct Tok {
     role: TokenRole,
     label: Option<Rc<str>>,
     placed: bool,
+    /// Serves an activity added for a resource flaw (it, or a token its rules made): placed
+    /// latest first, since a production feeds the consumption after it best when it comes
+    /// as late as it can (the level is lowest there), and likewise a consumption that takes
+    /// an excess.
+    late: bool,
 }
 
 #[derive(Clone, Debug)]
@@ -845,6 +851,7 @@ impl Search<'_> {
             role,
             label: None,
             placed: false,
+            late: false,
         });
         let horizon = Interval {
             lb: Bound::Finite(0),
@@ -1307,6 +1314,9 @@ impl Search<'_> {
                 left_open && right_open && inner_open
             })
             .collect();
+        if tok.late {
+            positions.reverse();
+        }
         self.order(&mut positions);
         let alts = positions.into_iter().map(|k| Alt::Place { t, k }).collect();
         Ok(Expand::Choose(st, alts))
@@ -1336,7 +1346,7 @@ impl Search<'_> {
             return Ok(None);
         }
         let mut work = RESOURCE_WORK;
-        let mut best: Option<Vec<resource::Fix>> = None;
+        let mut best: Option<(Vec<resource::Fix>, i64)> = None;
         let mut all: Vec<(usize, Vec<resource::Activity>)> = Vec::new();
         for (tl, lv) in self.levels.iter().enumerate() {
             if lv.is_none() {
@@ -1390,11 +1400,15 @@ impl Search<'_> {
             let found = resource::flaw(*levels, &acts, &dist, may_add, &mut work)
                 .map_err(|_| Stop::Limit("resource flaw detection work limit"))?;
             if let Some(f) = found {
-                if best.as_ref().is_none_or(|b| f.len() < b.len()) {
+                if best
+                    .as_ref()
+                    .is_none_or(|b| (f.0.len(), f.1) < (b.0.len(), b.1))
+                {
                     best = Some(f);
                 }
             }
         }
+        let mut best = best.map(|(fixes, _)| fixes);
         match &mut best {
             Some(b) => {
                 self.stats.resource_flaws += 1;
@@ -1471,6 +1485,7 @@ impl Search<'_> {
                     return Ok(false);
                 }
                 st.added[tl.index()] += 1;
+                st.toks[c as usize].late = true;
                 let var = st.toks[c as usize].args[0];
                 if st
                     .params
@@ -1686,6 +1701,10 @@ impl Search<'_> {
                     self.after_trigger(rule, k as u32)
                 })
                 .collect();
+            let late = st.toks[trigger as usize].late;
+            for &c in &created {
+                st.toks[c as usize].late = late;
+            }
             for (i, &c) in created.iter().enumerate().rev() {
                 if !later[i] {
                     st.agenda.push_front(Flaw::Place(c));

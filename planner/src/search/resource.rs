@@ -122,18 +122,22 @@ fn can_order<D: Distances>(dist: &D, x: u32, y: u32, gap: i64) -> bool {
 pub(super) struct TooHard;
 
 /// The flaw with the fewest resolvers among the resource's activities, as its resolvers, most
-/// promising first; `Ok(None)` when the resource is safe in every schedule.
+/// promising first, and its size (the excess or deficit); `Ok(None)` when the resource is
+/// safe in every schedule. Among flaws with as many resolvers, the smallest: on a sequence of
+/// activities it is the first dip of the level, whose resolvers (a production right before
+/// it) leave the later ones to be seen with that production counted.
 pub(super) fn flaw<D: Distances>(
     levels: Levels,
     acts: &[Activity],
     dist: &D,
     may_add: Addable,
     work: &mut u64,
-) -> Result<Option<Vec<Fix>>, TooHard> {
-    let mut flaws: Vec<Vec<Fix>> = Vec::new();
+) -> Result<Option<(Vec<Fix>, i64)>, TooHard> {
+    let mut flaws: Vec<(Vec<Fix>, i64)> = Vec::new();
     if levels.renewable {
         if let Some(set) = critical_set(levels.max, acts, dist, work)? {
-            flaws.push(order_pairs(&set, acts, dist, levels.max));
+            let excess = set.iter().map(|&i| acts[i].hi).sum::<i64>() - levels.max;
+            flaws.push((order_pairs(&set, acts, dist, levels.max), excess));
         }
     } else {
         for (i, a) in acts.iter().enumerate() {
@@ -145,8 +149,10 @@ pub(super) fn flaw<D: Distances>(
             flaws.extend(fixes);
         }
     }
-    // Fail first; ties keep the first found (deterministic).
-    Ok(flaws.into_iter().min_by_key(Vec::len))
+    // Fail first; then the smallest; ties keep the first found (deterministic).
+    Ok(flaws
+        .into_iter()
+        .min_by_key(|(fixes, size)| (fixes.len(), *size)))
 }
 
 /// A minimal set of requirements that may pairwise overlap and together exceed `capacity`.
@@ -283,7 +289,7 @@ fn underflow<D: Distances>(
     i: usize,
     dist: &D,
     may_add: Addable,
-) -> Option<Vec<Fix>> {
+) -> Option<(Vec<Fix>, i64)> {
     let c = &acts[i];
     let at = c.event();
     let may_before = |a: &Activity| dist.d(a.event(), at).is_none_or(|v| v >= 0);
@@ -337,7 +343,7 @@ fn underflow<D: Distances>(
             least: deficit.min(levels.max - levels.min),
         });
     }
-    Some(fixes)
+    Some((fixes, deficit))
 }
 
 /// The resolvers of production `i` when its highest level may rise above the maximum.
@@ -347,7 +353,7 @@ fn overflow<D: Distances>(
     i: usize,
     dist: &D,
     may_add: Addable,
-) -> Option<Vec<Fix>> {
+) -> Option<(Vec<Fix>, i64)> {
     let p = &acts[i];
     let at = p.event();
     let may_before = |a: &Activity| dist.d(a.event(), at).is_none_or(|v| v >= 0);
@@ -397,7 +403,7 @@ fn overflow<D: Distances>(
             least: excess.min(levels.max - levels.min),
         });
     }
-    Some(fixes)
+    Some((fixes, excess))
 }
 
 fn order(a: u32, a_end: bool, b: u32, b_end: bool, gap: i64) -> Fix {
