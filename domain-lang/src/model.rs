@@ -732,6 +732,51 @@ impl Domain {
                 );
             }
         }
+        for t in &self.component_types {
+            let Some((min, max, initial)) = t.kind.resource_levels() else {
+                continue;
+            };
+            check(min <= initial && initial <= max, &|| {
+                format!("{}: initial level {initial} outside [{min}, {max}]", t.name)
+            });
+            let names: Vec<&str> = t
+                .values
+                .iter()
+                .filter_map(|&v| self.values.get(v))
+                .map(|v| v.name.as_str())
+                .collect();
+            let expected: &[&str] = match t.kind {
+                ComponentKind::RenewableResource { .. } => &["REQUIREMENT"],
+                _ => &["PRODUCTION", "CONSUMPTION"],
+            };
+            check(names == expected, &|| {
+                format!("{}: resource activities {names:?}", t.name)
+            });
+            // The amount: one parameter, 0 up to what one activity can move.
+            let amount = ParamTypeKind::Numeric {
+                range: Interval::finite(0, max - min),
+            };
+            for v in t.values.iter().filter_map(|&v| self.values.get(v)) {
+                let ok = matches!(v.params.as_slice(), [p] if self.param_types.get(*p)
+                    .is_some_and(|p| p.kind == amount))
+                    && v.controllability == Controllability::Controllable
+                    && v.transitions.is_empty();
+                check(ok, &|| {
+                    format!("{}.{}: not a resource activity", t.name, v.name)
+                });
+            }
+        }
+        for (tid, tl) in self.timelines.iter_enumerated() {
+            let resource = self
+                .components
+                .get(tl.component)
+                .and_then(|c| self.component_types.get(c.ty))
+                .is_some_and(|t| t.kind.is_resource());
+            check(
+                !resource || (!tl.external && tl.delegated.is_none()),
+                &|| format!("timeline {tid}: a resource timeline is external or delegated"),
+            );
+        }
         let arity = |v: ValueId| self.values.get(v).map_or(0, |x| x.params.len() as u32);
         for (vid, v) in self.values.iter_enumerated() {
             check(

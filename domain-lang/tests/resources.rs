@@ -99,6 +99,7 @@ fn only_error(ddl: &str, pdl: Option<&str>) -> (String, String, String) {
 #[test]
 fn the_three_type_forms_lower_with_platinum_levels() {
     let (d, _) = load(&domain(""), None).unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(d.invariant_violations(), Vec::<String>::new());
     let ty = |n: &str| d.component_types.iter().find(|t| t.name == n).unwrap();
     assert_eq!(ty("PowerT").kind.resource_levels(), Some((0, 10, 10)));
     assert_eq!(ty("BatteryT").kind.resource_levels(), Some((5, 35, 35)));
