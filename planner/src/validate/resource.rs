@@ -399,38 +399,32 @@ impl Checker<'_> {
         if !watch.breaks(watch.level(initial, best), limit_wide) {
             return;
         }
-        let summed: i128 = (0..points.len())
-            .filter(|&i| in_s[i])
-            .map(|i| weight[i])
-            .sum();
-        let open_pair = (0..points.len()).filter(|&i| in_s[i]).find_map(|i| {
-            (0..points.len())
-                .find(|&j| !in_s[j] && forced(i, j))
-                .map(|j| (i, j))
+        let confirmed = confirm(&weight, &in_s, best, &forced).and_then(|summed| {
+            let level = watch.level(initial, summed);
+            if watch.breaks(level, limit_wide) {
+                Ok(level)
+            } else {
+                Err(format!("its cut reaches {level} only"))
+            }
         });
-        let level = watch.level(initial, summed);
-        if summed != best || !in_s[0] || open_pair.is_some() || !watch.breaks(level, limit_wide) {
-            let why = match open_pair {
-                Some((i, j)) => format!(
-                    "its cut is not closed (t{} is at or before t{} in every schedule)",
-                    points[j].0, points[i].0
-                ),
-                None => format!("its cut weighs {summed}, the flow said {best}"),
-            };
-            self.push(
-                ViolationKind::ResourceNotProven,
-                None,
-                Some(tl.qualified_name()),
-                format!(
-                    "{}: the envelope may break its {:?} bound {limit}, but no schedule that \
-                     breaks it could be confirmed ({why}); rejected: the validator accepts only \
-                     what it proves",
-                    tl.qualified_name(),
-                    watch.bound()
-                ),
-            );
-            return;
-        }
+        let level = match confirmed {
+            Ok(level) => level,
+            Err(why) => {
+                self.push(
+                    ViolationKind::ResourceNotProven,
+                    None,
+                    Some(tl.qualified_name()),
+                    format!(
+                        "{}: the envelope may break its {:?} bound {limit}, but no schedule that \
+                         breaks it could be confirmed ({why}); rejected: the validator accepts \
+                         only what it proves",
+                        tl.qualified_name(),
+                        watch.bound()
+                    ),
+                );
+                return;
+            }
+        };
         // The window of the cut's instant `t`: after every point of the cut, before the others.
         let shift = |v: i64| Bound::Finite(v.saturating_add(self.plan.origin));
         let from = (0..points.len())
@@ -480,6 +474,34 @@ impl Checker<'_> {
             resource: Some(Box::new(found)),
         });
     }
+}
+
+/// A cut checked on its own: it holds node 0, is closed under `forced` (exactly the
+/// consistency of the network with the cut's instant posted, module documentation) and weighs
+/// `expected`. Its weight, or why it is no witness (naming the time points by node index).
+fn confirm(
+    weight: &[i128],
+    in_s: &[bool],
+    expected: i128,
+    forced: &dyn Fn(usize, usize) -> bool,
+) -> Result<i128, String> {
+    let k = weight.len();
+    if !in_s.first().copied().unwrap_or(false) {
+        return Err("its cut leaves out the origin".into());
+    }
+    let inside = || (0..k).filter(|&i| in_s[i]);
+    if let Some((i, j)) =
+        inside().find_map(|i| (0..k).find(|&j| !in_s[j] && forced(i, j)).map(|j| (i, j)))
+    {
+        return Err(format!(
+            "its cut is not closed: event point {j}, left out, is at or before event point              {i}, counted, in every schedule"
+        ));
+    }
+    let summed: i128 = inside().map(|i| weight[i]).sum();
+    if summed != expected {
+        return Err(format!("its cut weighs {summed}, the flow said {expected}"));
+    }
+    Ok(summed)
 }
 
 /// The heaviest set of nodes that holds node 0 and, with every node `i`, each `j` with
@@ -611,7 +633,7 @@ impl Flow {
 
 #[cfg(test)]
 mod tests {
-    use super::heaviest_closed;
+    use super::{confirm, heaviest_closed};
     use rand::{Rng, SeedableRng};
     use rand_chacha::ChaCha8Rng;
 
@@ -649,5 +671,20 @@ mod tests {
                 assert!((0..k).all(|j| !forced(i, j) || s[j]));
             }
         }
+    }
+
+    #[test]
+    fn a_cut_that_is_not_closed_or_misweighed_is_no_witness() {
+        // Node 2 is at or before node 1 in every schedule.
+        let forced = |i: usize, j: usize| (i, j) == (1, 2);
+        let weight = [0, 5, -2];
+        assert_eq!(confirm(&weight, &[true, true, true], 3, &forced), Ok(3));
+        assert_eq!(confirm(&weight, &[true, false, false], 0, &forced), Ok(0));
+        let open = confirm(&weight, &[true, true, false], 5, &forced).unwrap_err();
+        assert!(open.contains("not closed"), "{open}");
+        let heavier = confirm(&weight, &[true, true, true], 5, &forced).unwrap_err();
+        assert!(heavier.contains("weighs 3"), "{heavier}");
+        let no_origin = confirm(&weight, &[false, true, true], 3, &forced).unwrap_err();
+        assert!(no_origin.contains("origin"), "{no_origin}");
     }
 }
