@@ -10,11 +10,8 @@ use domain_lang::model::Domain;
 use keen::encode::{export, EncodeOptions, ExportFormat, GameNet, Semantics};
 use keen::exec::{simulate, Controller, Nature};
 use keen::vv::{game_dc, native_dc, resource_agreement, NativeResources};
-use planner::plan::{
-    ContingentLink, Controllability, ParamValue, Plan, RequirementLink, Resource, TimePoint,
-    TimePointId, Timeline, Token, TokenId, TokenRole,
-};
-use planner::time::{Bound, Interval};
+use planner::plan::{Plan, Resource, TimePointId};
+use resgen::Build;
 use tga::game::Verdict;
 
 /// A domain with one resource of each kind; the game reads nothing of it for resource
