@@ -81,6 +81,25 @@ enum SemanticsArg {
     Instantaneous,
 }
 
+/// The values of `--variant` (`keen gen`, `keen sweep`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+enum VariantArg {
+    /// The paper's rover family.
+    Plain,
+    /// The same instances with a power bus and a rechargeable battery.
+    Resources,
+}
+
+impl VariantArg {
+    /// The one mapping of the flag's values to the library's variants.
+    fn get(self) -> keen::rover::Variant {
+        match self {
+            VariantArg::Plain => keen::rover::Variant::Plain,
+            VariantArg::Resources => keen::rover::Variant::Resources,
+        }
+    }
+}
+
 /// `--semantics`, the same flag on every command that judges, builds or runs a controller.
 #[derive(Clone, Copy, Debug, clap::Args)]
 struct SemanticsFlag {
@@ -278,12 +297,17 @@ enum Command {
     /// Without --out, prints the domain followed by the problem (one valid DDL.3 file)
     /// on stdout; with --out DIR, writes DIR/rover.ddl and DIR/rover.pdl.
     #[command(
-        after_help = "Example:\n  keen gen rover --pictures 3 --windows 2 --flex 10 --out problems/rover/p3-w2-f10"
+        after_help = "Example:\n  keen gen rover --pictures 3 --windows 2 --flex 10 --out problems/rover/p3-w2-f10\n  keen gen rover --variant resources --pictures 2 --windows 2 --flex 10 --out problems/rover-resources/p2-w2-f10"
     )]
     Gen {
         /// Problem family.
         #[arg(value_parser = ["rover"])]
         family: String,
+        /// Member of the family: plain (the paper's), or resources (the same instance with a
+        /// power bus the camera and the radio share and a battery each picture drains and
+        /// each Recharging refills; problems/rover-resources/README.md).
+        #[arg(long, value_enum, default_value_t = VariantArg::Plain)]
+        variant: VariantArg,
         /// Number of pictures to take and communicate (1-10; the paper sweeps 1-5).
         #[arg(long)]
         pictures: u32,
@@ -425,9 +449,14 @@ enum Command {
     /// A failing, panicking or timed-out instance is a row of the results, never the end of
     /// the sweep. Exit 0 when the files are written, 2 on bad options.
     #[command(
-        after_help = "Example:\n  keen sweep --out sweep/\n  keen sweep --pictures 1..2 --windows 1,2 --flex 0,10 --runs 5 --jobs 2 --out small/"
+        after_help = "Example:\n  keen sweep --out sweep/\n  keen sweep --pictures 1..2 --windows 1,2 --flex 0,10 --runs 5 --jobs 2 --out small/\n  keen sweep --variant plain,resources --pictures 1..3 --out with-resources/"
     )]
     Sweep {
+        /// Members of the rover family to run, each over the whole grid: `plain` (the
+        /// paper's), `resources`, or both (`plain,resources`: the tables gain the resource
+        /// rows).
+        #[arg(long, value_enum, value_delimiter = ',', default_value = "plain")]
+        variant: Vec<VariantArg>,
         /// Picture counts: `3`, `1..5`, `1,2,4`.
         #[arg(long, default_value = "1..5")]
         pictures: String,
@@ -621,6 +650,7 @@ fn run(cli: Cli) -> ExitCode {
         }
         Command::Gen {
             family: _,
+            variant,
             pictures,
             windows,
             flex,
@@ -631,7 +661,7 @@ fn run(cli: Cli) -> ExitCode {
                 windows,
                 flex,
             };
-            match keen::rover::gen_command(params, out.as_deref()) {
+            match keen::rover::gen_command(params, variant.get(), out.as_deref()) {
                 Ok(text) => {
                     print_out(&text);
                     ExitCode::from(keen::exit::OK)
@@ -746,6 +776,7 @@ fn run(cli: Cli) -> ExitCode {
             ExitCode::from(o.code)
         }
         Command::Sweep {
+            variant,
             pictures,
             windows,
             flex,
@@ -760,6 +791,7 @@ fn run(cli: Cli) -> ExitCode {
             semantics,
         } => {
             let req = keen::sweep::SweepRequest {
+                variants: variant.into_iter().map(VariantArg::get).collect(),
                 pictures,
                 windows,
                 flex,

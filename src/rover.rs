@@ -11,6 +11,16 @@
 //! The encoding of the paper's operative rules C1–C5, the window layout and the
 //! worst-case-duration argument are documented in `problems/rover/README.md`.
 //!
+//! The [`Variant::Resources`] member of the family adds resources to the same instances
+//! (same N, K, F, windows and goals): a renewable power bus that the camera and the radio
+//! cannot draw from together, and a battery that every picture drains and that only a
+//! `Recharging` of the rover's charger refills, through the `PRODUCTION` that triggers it.
+//! The battery holds one picture's energy and a little more, so every picture after the first
+//! needs a recharge before it ([`RoverParams::recharges_needed`]), and the recharges make
+//! the two-picture instances with F = 20 infeasible although their plain twins are not
+//! ([`RoverParams::min_worst_case_horizon_with_recharges`]). Documented in
+//! `problems/rover-resources/README.md`.
+//!
 //! ```
 //! use keen::rover::{generate, RoverParams};
 //!
@@ -20,6 +30,11 @@
 //! assert_eq!(inst.windows.len(), 3);
 //! assert!(inst.domain_text.contains("VALUE <u> GoingTo(?x, ?y) [10, 20]"));
 //! assert!(inst.problem_text.contains("(DOMAIN ROVER_P2_F10)"));
+//! // The resource variant of the same instance.
+//! use keen::rover::{generate_variant, Variant};
+//! let res = generate_variant(RoverParams { pictures: 2, windows: 3, flex: 10 }, Variant::Resources).unwrap();
+//! assert!(res.domain_text.contains("COMP_TYPE ConsumableResource BatteryType (0, 100)"));
+//! assert!(res.problem_text.contains("(DOMAIN ROVER_RES_P2_F10)"));
 //! // Invalid parameters are errors, never panics.
 //! assert!(generate(RoverParams { pictures: 0, windows: 1, flex: 0 }).is_err());
 //! ```
@@ -50,6 +65,108 @@ pub const FAMILY_FLEX: [u32; 3] = [0, 10, 20];
 pub const FAMILY_PICTURES: std::ops::RangeInclusive<u32> = 1..=5;
 /// Window counts of the paper's sweep.
 pub const FAMILY_WINDOWS: std::ops::RangeInclusive<u32> = 1..=4;
+
+/// Capacity of the resource variant's power bus (`RenewableResource PowerBusType`).
+pub const POWER_CAPACITY: i64 = 10;
+/// Power the camera draws while `TakingPicture`.
+pub const CAMERA_POWER: i64 = 6;
+/// Power the radio draws while `Communicating`: with the camera's, above the bus's capacity,
+/// so a picture and a communication never overlap.
+pub const RADIO_POWER: i64 = 5;
+/// The battery's level bounds `(min, max)` (`ConsumableResource BatteryType (0, 100)`); in
+/// the two-number form the level starts at `max`: the battery starts full.
+pub const BATTERY_LEVELS: (i64, i64) = (0, 100);
+/// Energy one picture takes from the battery (at the start of its `TakingPicture`).
+pub const PICTURE_DRAIN: i64 = 60;
+/// Energy one `Recharging` gives back (at its end). Equal to the drain and more than the
+/// 40 units the battery keeps after a picture, so between two pictures exactly one recharge
+/// fits below the battery's maximum, and none before the first.
+pub const RECHARGE_AMOUNT: i64 = 60;
+/// Duration (seconds) of a `Recharging`. It is controllable, unlike the other activities:
+/// its `PRODUCTION` ends with it (`EQUALS`), which in the standard semantics the executive
+/// could not do at an instant nature chooses; and ending together is what makes two
+/// productions of one recharge overflow the battery (an instant's `2 × 60` above any level
+/// the battery can have), so a recharge yields one production, however the planner unifies.
+pub const RECHARGE_DURATION: u32 = 20;
+
+// The energy rules the documentation states, kept true at compile time: the camera and the
+// radio fit the bus alone, not together; the battery holds one picture and not two; one
+// recharge fits after a picture, none before the first, and two between pictures overflow.
+const _: () = {
+    let (min, max) = BATTERY_LEVELS;
+    assert!(CAMERA_POWER <= POWER_CAPACITY && RADIO_POWER <= POWER_CAPACITY);
+    assert!(CAMERA_POWER + RADIO_POWER > POWER_CAPACITY);
+    assert!(max - min >= PICTURE_DRAIN && max - min < 2 * PICTURE_DRAIN);
+    assert!(max - PICTURE_DRAIN + RECHARGE_AMOUNT <= max);
+    assert!(max + RECHARGE_AMOUNT > max);
+    assert!(max - PICTURE_DRAIN + 2 * RECHARGE_AMOUNT > max);
+};
+
+/// A member of the rover family: the paper's instances, or the same instances with
+/// resources.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, PartialOrd, Ord, serde::Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Variant {
+    /// The paper's family: state variables only.
+    #[default]
+    Plain,
+    /// The same instances with a power bus (renewable) and a battery (consumable) that
+    /// recharges.
+    Resources,
+}
+
+impl Variant {
+    /// Every variant, plain first.
+    pub const ALL: [Variant; 2] = [Variant::Plain, Variant::Resources];
+
+    /// The word of the command line (`--variant resources`) and of the reports.
+    pub fn name(self) -> &'static str {
+        match self {
+            Variant::Plain => "plain",
+            Variant::Resources => "resources",
+        }
+    }
+
+    /// The folder of its bundled instances under `problems/`.
+    pub fn folder(self) -> &'static str {
+        match self {
+            Variant::Plain => "rover",
+            Variant::Resources => "rover-resources",
+        }
+    }
+
+    /// The name of an instance among all variants (a sweep row's): `p{N}-w{K}-f{F}` for the
+    /// plain family, `res-p{N}-w{K}-f{F}` for the resource variant.
+    pub fn instance_name(self, params: &RoverParams) -> String {
+        match self {
+            Variant::Plain => params.name(),
+            Variant::Resources => format!("res-{}", params.name()),
+        }
+    }
+
+    /// The `--variant` option that generates it, empty for the plain family (the paper's
+    /// command line, unchanged).
+    fn option(self) -> &'static str {
+        match self {
+            Variant::Plain => "",
+            Variant::Resources => " --variant resources",
+        }
+    }
+
+    /// Prefix of its domain and problem names.
+    fn prefix(self) -> &'static str {
+        match self {
+            Variant::Plain => "ROVER",
+            Variant::Resources => "ROVER_RES",
+        }
+    }
+}
+
+impl std::fmt::Display for Variant {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
 
 /// The three numbers that fix one rover instance.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
@@ -169,6 +286,30 @@ impl RoverParams {
             .saturating_mul(self.max_activity())
             .saturating_add(2)
     }
+
+    /// Recharges the resource variant needs: the battery starts full, holds the energy of
+    /// `⌊(max − min) / drain⌋` pictures, and each recharge buys one more, so `N − 1`
+    /// (each before a picture, none before the first: a recharge then would overflow).
+    pub fn recharges_needed(&self) -> u32 {
+        let (min, max) = BATTERY_LEVELS;
+        let deficit = i64::from(self.pictures) * PICTURE_DRAIN - (max - min);
+        let r = (deficit.max(0) + RECHARGE_AMOUNT - 1) / RECHARGE_AMOUNT;
+        u32::try_from(r).unwrap_or(u32::MAX)
+    }
+
+    /// [`min_worst_case_horizon`](Self::min_worst_case_horizon) of the resource variant:
+    /// plus `20·r` for the [`recharges_needed`](Self::recharges_needed). A `Recharging`
+    /// needs the rover still and the PTU in its safe position (0, 0), so it overlaps no
+    /// drive, PTU move or picture of the chain, and the recharges are one timeline's, so they
+    /// do not overlap each other; all end before the last picture starts. A dynamically
+    /// controllable plan exists only if this is at most the horizon: in the sweep it is not
+    /// for N = 2, F = 20 (262 > 250) although the plain instance's 242 fits, nor wherever the
+    /// plain instance is infeasible.
+    pub fn min_worst_case_horizon_with_recharges(&self) -> u32 {
+        self.recharges_needed()
+            .saturating_mul(RECHARGE_DURATION)
+            .saturating_add(self.min_worst_case_horizon())
+    }
 }
 
 /// One picture goal: take picture `file` at `(x, y)` with the PTU at `(pan, tilt)`, then
@@ -204,7 +345,10 @@ pub struct Window {
 pub struct RoverInstance {
     /// The parameters it was generated from.
     pub params: RoverParams,
-    /// `p{N}-w{K}-f{F}`, the directory name under `problems/rover/`.
+    /// The member of the family.
+    pub variant: Variant,
+    /// `p{N}-w{K}-f{F}`, the directory name under `problems/rover/` (the variant's
+    /// [`Variant::folder`]).
     pub name: String,
     /// Horizon in seconds.
     pub horizon: u32,
@@ -262,13 +406,22 @@ fn windows(params: &RoverParams) -> Vec<Window> {
 
 /// Generates the instance of `params` (deterministic: the same params give the same bytes).
 pub fn generate(params: RoverParams) -> Result<RoverInstance, RoverError> {
+    generate_variant(params, Variant::Plain)
+}
+
+/// Generates the `variant` of the instance of `params` (deterministic).
+pub fn generate_variant(
+    params: RoverParams,
+    variant: Variant,
+) -> Result<RoverInstance, RoverError> {
     params.validate()?;
     let pictures: Vec<Picture> = (1..=params.pictures).map(picture).collect();
     let windows = windows(&params);
-    let domain_text = domain_text(&params);
-    let problem_text = problem_text(&params, &pictures, &windows);
+    let domain_text = domain_text(&params, variant);
+    let problem_text = problem_text(&params, variant, &pictures, &windows);
     Ok(RoverInstance {
         params,
+        variant,
         name: params.name(),
         horizon: params.horizon(),
         pictures,
@@ -302,10 +455,15 @@ impl RoverInstance {
     }
 }
 
-/// What `keen gen rover` does: with `out`, writes the two files there and returns a line
-/// naming them; without, returns the combined domain and problem text for stdout.
-pub fn gen_command(params: RoverParams, out: Option<&Path>) -> Result<String, RoverError> {
-    let inst = generate(params)?;
+/// What `keen gen rover [--variant V]` does: with `out`, writes the two files there and
+/// returns a line naming them; without, returns the combined domain and problem text for
+/// stdout.
+pub fn gen_command(
+    params: RoverParams,
+    variant: Variant,
+    out: Option<&Path>,
+) -> Result<String, RoverError> {
+    let inst = generate_variant(params, variant)?;
     match out {
         None => Ok(inst.combined_text()),
         Some(dir) => {
@@ -315,20 +473,138 @@ pub fn gen_command(params: RoverParams, out: Option<&Path>) -> Result<String, Ro
     }
 }
 
-fn domain_name(p: &RoverParams) -> String {
-    format!("ROVER_P{}_F{}", p.pictures, p.flex)
+fn domain_name(p: &RoverParams, v: Variant) -> String {
+    format!("{}_P{}_F{}", v.prefix(), p.pictures, p.flex)
 }
 
-fn domain_text(p: &RoverParams) -> String {
+/// The resource variant's additions to the plain domain, at their places in its text (all
+/// empty for the plain family, whose text stays the paper's).
+#[derive(Default)]
+struct ResourceParts {
+    header: String,
+    types: String,
+    components: String,
+    picture_targets: String,
+    picture_relations: String,
+    picture_bindings: String,
+    com_targets: String,
+    com_relations: String,
+    com_bindings: String,
+    synchronizations: String,
+}
+
+impl ResourceParts {
+    fn of(v: Variant) -> ResourceParts {
+        if v == Variant::Plain {
+            return ResourceParts::default();
+        }
+        let (min, max) = BATTERY_LEVELS;
+        ResourceParts {
+            header: format!(
+                "\
+// Resource variant: a power bus of capacity {POWER_CAPACITY} (camera {CAMERA_POWER}, radio {RADIO_POWER}: never together),
+// a battery with levels [{min}, {max}], full at the start, that each picture drains by {PICTURE_DRAIN}
+// and each Recharging ({RECHARGE_DURATION} s, controllable) refills by {RECHARGE_AMOUNT}; explained in
+// problems/rover-resources/README.md.
+"
+            ),
+            types: format!(
+                "
+\tCOMP_TYPE RenewableResource PowerBusType ({POWER_CAPACITY})
+
+\tCOMP_TYPE ConsumableResource BatteryType ({min}, {max})
+
+\tCOMP_TYPE SingletonStateVariable ChargerType (ChargerIdle(), Recharging())
+\t{{
+\t\tVALUE ChargerIdle() [1, +INF]
+\t\tMEETS {{
+\t\t\tRecharging();
+\t\t}}
+
+\t\tVALUE Recharging() [{RECHARGE_DURATION}, {RECHARGE_DURATION}]
+\t\tMEETS {{
+\t\t\tChargerIdle();
+\t\t}}
+\t}}
+"
+            ),
+            components: "\
+\tCOMPONENT PowerBus {FLEXIBLE bus(primitive)} : PowerBusType;
+\tCOMPONENT Battery {FLEXIBLE level(primitive)} : BatteryType;
+\tCOMPONENT Charger {FLEXIBLE charger(primitive)} : ChargerType;
+"
+            .into(),
+            // The activities hold their power around the uncontrollable activity rather
+            // than EQUALS it: an activity's end is the executive's, and in the standard
+            // semantics it cannot be scheduled at the instant nature ends the picture.
+            picture_targets: "\
+\t\t\t// R1: the camera draws from the power bus while it works ...
+\t\t\tcd3 PowerBus.bus.REQUIREMENT(?power3);
+\t\t\t// ... and the picture takes its energy from the battery when it starts.
+\t\t\tcd4 Battery.level.CONSUMPTION(?energy4);
+"
+            .into(),
+            picture_relations: "\t\t\tDURING [0, +INF] [0, +INF] cd3;\n\t\t\tDURING [0, 0] [0, +INF] cd4;\n"
+                .into(),
+            picture_bindings: format!(
+                "\t\t\t?power3 = {CAMERA_POWER};\n\t\t\t?energy4 = {PICTURE_DRAIN};\n"
+            ),
+            com_targets: "\
+\t\t\t// R2: so does the radio: with the camera's, above the bus's capacity.
+\t\t\tcd2 PowerBus.bus.REQUIREMENT(?power2);
+"
+            .into(),
+            com_relations: "\t\t\tDURING [0, +INF] [0, +INF] cd2;\n".into(),
+            com_bindings: format!("\n\t\t\t?power2 = {RADIO_POWER};\n"),
+            synchronizations: format!(
+                "
+\tSYNCHRONIZE Battery.level
+\t{{
+\t\t// R3: energy comes back only from the charger, when a Recharging ends.
+\t\tVALUE PRODUCTION(?energy)
+\t\t{{
+\t\t\tcd0 Charger.charger.Recharging();
+
+\t\t\tEQUALS cd0;
+
+\t\t\t?energy = {RECHARGE_AMOUNT};
+\t\t}}
+\t}}
+
+\tSYNCHRONIZE Charger.charger
+\t{{
+\t\tVALUE Recharging()
+\t\t{{
+\t\t\t// R4: the solar panel is deployed: the robot stands still ...
+\t\t\tcd0 RobotBase.robot_base.At(?x0, ?y0);
+\t\t\t// ... and the PTU is in its safe position (0, 0).
+\t\t\tcd1 PTU.ptu.PointingAt(?pan1, ?tilt1);
+
+\t\t\tDURING [0, +INF] [0, +INF] cd0;
+\t\t\tDURING [0, +INF] [0, +INF] cd1;
+
+\t\t\t?pan1 = 0;
+\t\t\t?tilt1 = 0;
+\t\t}}
+\t}}
+"
+            ),
+        }
+    }
+}
+
+fn domain_text(p: &RoverParams, v: Variant) -> String {
     let h = p.horizon();
     let u = p.max_activity();
     let (n, f) = (p.pictures, p.flex);
     let coord = 2 * MAX_PICTURES as i32;
+    let r = ResourceParts::of(v);
     format!(
         "\
 // Rover benchmark family of the paper (DESIGN §7): domain for {n} picture(s) (horizon {h} s)
 // and {f} s of end tolerance on every uncontrollable activity (durations [10, {u}]).
-// Generated by `keen gen rover --pictures {n} --windows K --flex {f}` (the same for every K);
+{header}\
+// Generated by `keen gen rover{option} --pictures {n} --windows K --flex {f}` (the same for every K);
 // do not edit by hand. The encoding is explained in problems/rover/README.md.
 DOMAIN {name} {{
 
@@ -406,13 +682,13 @@ DOMAIN {name} {{
 \t\t\tVisible();
 \t\t}}
 \t}}
-
+{types}
 \tCOMPONENT RobotBase {{FLEXIBLE robot_base(primitive)}} : RobotBaseType;
 \tCOMPONENT PTU {{FLEXIBLE ptu(primitive)}} : PTUType;
 \tCOMPONENT Camera {{FLEXIBLE camera(primitive)}} : CameraType;
 \tCOMPONENT Communication {{FLEXIBLE communication(primitive)}} : CommunicationType;
 \tCOMPONENT OrbiterVisibility {{FLEXIBLE visibility(uncontrollable)}} : OrbiterVisibilityType;
-
+{components}
 \tSYNCHRONIZE RobotBase.robot_base
 \t{{
 \t\t// C1: while the robot moves, the PTU is in its safe position (0, 0).
@@ -437,17 +713,17 @@ DOMAIN {name} {{
 \t\t\tcd1 PTU.ptu.PointingAt(?pan1, ?tilt1);
 \t\t\t// C3: once taken, the picture is communicated.
 \t\t\tcd2 Communication.communication.Communicating(?file2);
-
+{picture_targets}
 \t\t\tDURING [0, +INF] [0, +INF] cd0;
 \t\t\tDURING [0, +INF] [0, +INF] cd1;
 \t\t\tBEFORE [0, +INF] cd2;
-
+{picture_relations}
 \t\t\t?x0 = ?x;
 \t\t\t?y0 = ?y;
 \t\t\t?pan1 = ?pan;
 \t\t\t?tilt1 = ?tilt;
 \t\t\t?file2 = ?file;
-\t\t}}
+{picture_bindings}\t\t}}
 \t}}
 
 \tSYNCHRONIZE Communication.communication
@@ -458,40 +734,67 @@ DOMAIN {name} {{
 \t\t\tcd0 RobotBase.robot_base.At(?x0, ?y0);
 \t\t\t// C5: while communicating, the orbiter is visible (an observed window).
 \t\t\tcd1 <?> OrbiterVisibility.visibility.Visible();
-
+{com_targets}
 \t\t\tDURING [0, +INF] [0, +INF] cd0;
 \t\t\tDURING [0, +INF] [0, +INF] cd1;
+{com_relations}{com_bindings}\
 \t\t}}
 \t}}
+{synchronizations}\
 }}
 ",
-        name = domain_name(p),
+        name = domain_name(p, v),
+        header = r.header,
+        option = v.option(),
+        types = r.types,
+        components = r.components,
+        picture_targets = r.picture_targets,
+        picture_relations = r.picture_relations,
+        picture_bindings = r.picture_bindings,
+        com_targets = r.com_targets,
+        com_relations = r.com_relations,
+        com_bindings = r.com_bindings,
+        synchronizations = r.synchronizations,
     )
 }
 
-fn problem_text(p: &RoverParams, pictures: &[Picture], windows: &[Window]) -> String {
+fn problem_text(p: &RoverParams, v: Variant, pictures: &[Picture], windows: &[Window]) -> String {
     let h = p.horizon();
     let mut t = String::new();
+    let resources = v == Variant::Resources;
     // `write!` into a String cannot fail; the results are ignored for that reason only.
     let _ = writeln!(
         t,
-        "// Rover benchmark family of the paper (DESIGN §7), instance {name}: {n} picture(s), \
+        "// Rover benchmark family of the paper (DESIGN §7), {what}instance {name}: {n} picture(s), \
          {k} visibility window(s), {f} s of end tolerance.\n\
-         // Generated by `keen gen rover --pictures {n} --windows {k} --flex {f}`; do not edit by hand.\n\
-         PROBLEM ROVER_P{n}_W{k}_F{f} (DOMAIN {domain})\n{{",
+         // Generated by `keen gen rover{option} --pictures {n} --windows {k} --flex {f}`; do not edit by hand.\n\
+         PROBLEM {prefix}_P{n}_W{k}_F{f} (DOMAIN {domain})\n{{",
+        what = if resources { "resource variant, " } else { "" },
         name = p.name(),
+        option = v.option(),
+        prefix = v.prefix(),
         n = p.pictures,
         k = p.windows,
         f = p.flex,
-        domain = domain_name(p),
+        domain = domain_name(p, v),
     );
+    t.push_str(if resources {
+        "\t// initial state: at the start, PTU in its safe position, camera, radio and charger idle\n\
+         \t// (the battery starts full: its level is the domain's)\n"
+    } else {
+        "\t// initial state: at the start, PTU in its safe position, camera and radio idle\n"
+    });
     t.push_str(
-        "\t// initial state: at the start, PTU in its safe position, camera and radio idle\n\
-         \tbase0 <fact> RobotBase.robot_base.At(?x0, ?y0) AT [0, 0] [1, +INF] [1, +INF];\n\
+        "\tbase0 <fact> RobotBase.robot_base.At(?x0, ?y0) AT [0, 0] [1, +INF] [1, +INF];\n\
          \tptu0 <fact> PTU.ptu.PointingAt(?pan0, ?tilt0) AT [0, 0] [1, +INF] [1, +INF];\n\
          \tcam0 <fact> Camera.camera.CamIdle() AT [0, 0] [1, +INF] [1, +INF];\n\
-         \tcom0 <fact> Communication.communication.ComIdle() AT [0, 0] [1, +INF] [1, +INF];\n\
-         \n\
+         \tcom0 <fact> Communication.communication.ComIdle() AT [0, 0] [1, +INF] [1, +INF];\n",
+    );
+    if resources {
+        t.push_str("\tchg0 <fact> Charger.charger.ChargerIdle() AT [0, 0] [1, +INF] [1, +INF];\n");
+    }
+    t.push_str(
+        "\n\
          \t?x0 = 0;\n\
          \t?y0 = 0;\n\
          \t?pan0 = 0;\n\
@@ -610,6 +913,95 @@ mod tests {
             [(0, 5, 37), (37, 43, 75), (75, 80, 112), (112, 118, 150)]
         );
         assert_eq!(w(2, 3), [(0, 17, 83), (83, 100, 166), (166, 183, 250)]);
+    }
+
+    #[test]
+    fn every_picture_after_the_first_needs_one_recharge() {
+        for pictures in 1..=MAX_PICTURES {
+            let p = RoverParams {
+                pictures,
+                windows: 1,
+                flex: 0,
+            };
+            assert_eq!(p.recharges_needed(), pictures - 1);
+        }
+    }
+
+    #[test]
+    fn recharges_make_only_two_pictures_at_flex_20_infeasible_in_the_sweep() {
+        for p in RoverParams::family() {
+            let plain = p.min_worst_case_horizon() > p.horizon();
+            let resources = p.min_worst_case_horizon_with_recharges() > p.horizon();
+            assert!(resources || !plain, "{}", p.name());
+            assert_eq!(
+                resources && !plain,
+                p.pictures == 2 && p.flex == 20,
+                "{}",
+                p.name()
+            );
+        }
+        let p2 = RoverParams {
+            pictures: 2,
+            windows: 1,
+            flex: 20,
+        };
+        assert_eq!(
+            (
+                p2.min_worst_case_horizon(),
+                p2.min_worst_case_horizon_with_recharges()
+            ),
+            (242, 262)
+        );
+    }
+
+    #[test]
+    fn the_resource_variant_adds_to_the_plain_text_only() {
+        let p = RoverParams {
+            pictures: 2,
+            windows: 3,
+            flex: 10,
+        };
+        let plain = generate(p).unwrap();
+        let res = generate_variant(p, Variant::Resources).unwrap();
+        assert_eq!(res.variant, Variant::Resources);
+        assert_eq!((res.name.as_str(), res.horizon), ("p2-w3-f10", 250));
+        assert_eq!(res.windows, plain.windows);
+        for (a, b, renamed) in [
+            (
+                &plain.domain_text,
+                &res.domain_text,
+                "DOMAIN ROVER_RES_P2_F10 {",
+            ),
+            (
+                &plain.problem_text,
+                &res.problem_text,
+                "PROBLEM ROVER_RES_P2_W3_F10 (DOMAIN ROVER_RES_P2_F10)",
+            ),
+        ] {
+            // Every plain line but the comments and the name, in order.
+            let mut rest = b.lines();
+            for line in a.lines().filter(|l| !l.trim_start().starts_with("//")) {
+                let line = if line.starts_with("DOMAIN ") || line.starts_with("PROBLEM ") {
+                    renamed
+                } else {
+                    line
+                };
+                assert!(rest.any(|l| l == line), "{line:?} missing or out of order");
+            }
+        }
+        assert!(res
+            .domain_text
+            .contains("\t\tVALUE Recharging() [20, 20]\n"));
+        assert!(res
+            .problem_text
+            .contains("chg0 <fact> Charger.charger.ChargerIdle() AT [0, 0] [1, +INF] [1, +INF];"));
+        assert!(res
+            .domain_text
+            .contains("`keen gen rover --variant resources --pictures 2 --windows K --flex 10`"));
+        assert_eq!(Variant::Resources.instance_name(&p), "res-p2-w3-f10");
+        assert_eq!(Variant::Plain.instance_name(&p), "p2-w3-f10");
+        let other_k = generate_variant(RoverParams { windows: 1, ..p }, Variant::Resources);
+        assert_eq!(other_k.unwrap().domain_text, res.domain_text);
     }
 
     fn windows_of(p: RoverParams) -> Vec<Window> {
@@ -733,6 +1125,10 @@ mod tests {
         #[test]
         fn generation_is_deterministic(p in valid_params()) {
             prop_assert_eq!(generate(p).unwrap(), generate(p).unwrap());
+            prop_assert_eq!(
+                generate_variant(p, Variant::Resources).unwrap(),
+                generate_variant(p, Variant::Resources).unwrap()
+            );
         }
 
         #[test]

@@ -79,8 +79,9 @@ fn every_file_under_problems_loads_without_diagnostics() {
     files_with_extension(&problems_dir(), "pdl", &mut pdls);
     ddls.sort();
     pdls.sort();
-    // 60 rover domains and the satellite domain; 60 rover problems and 3 satellite ones.
-    assert_eq!((ddls.len(), pdls.len()), (61, 63));
+    // 60 rover domains and the satellite domain; 60 rover problems and 3 satellite ones;
+    // the 4 bundled instances of the rover family's resource variant (tests/rover_gen.rs).
+    assert_eq!((ddls.len(), pdls.len()), (65, 67));
 
     let mut failures = Vec::new();
     for ddl in &ddls {

@@ -10,13 +10,38 @@ use std::fs;
 use std::path::{Path, PathBuf};
 
 use keen::planner::temporal::{check, Algorithm, Stnu};
-use keen::rover::{generate, RoverParams, DOMAIN_FILE, PROBLEM_FILE};
+use keen::rover::{
+    generate, generate_variant, RoverInstance, RoverParams, Variant, DOMAIN_FILE, PROBLEM_FILE,
+};
 use support::keen;
 
-fn rover_dir() -> PathBuf {
+fn variant_dir(v: Variant) -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR"))
         .join("problems")
-        .join("rover")
+        .join(v.folder())
+}
+
+fn rover_dir() -> PathBuf {
+    variant_dir(Variant::Plain)
+}
+
+/// The resource variant's instances bundled in `problems/rover-resources/`: one without a
+/// recharge, one with one, one with two, and one infeasible only because of its recharge.
+const BUNDLED_RESOURCE_INSTANCES: [(u32, u32, u32); 4] =
+    [(1, 1, 10), (2, 2, 10), (3, 1, 0), (2, 2, 20)];
+
+fn bundled_resource_instances() -> Vec<RoverInstance> {
+    BUNDLED_RESOURCE_INSTANCES
+        .iter()
+        .map(|&(pictures, windows, flex)| {
+            let p = RoverParams {
+                pictures,
+                windows,
+                flex,
+            };
+            generate_variant(p, Variant::Resources).expect("valid bundled instance")
+        })
+        .collect()
 }
 
 fn regenerate() -> bool {
@@ -39,12 +64,11 @@ fn first_difference(actual: &str, expected: &str) -> String {
     unreachable!("the loop returns at the first difference or at the end")
 }
 
-#[test]
-fn committed_instances_are_reproduced_byte_for_byte() {
-    let root = rover_dir();
+/// Compares (or, with `KEEN_REGENERATE=1`, rewrites) the committed copies of `instances`
+/// in `root`; the differences found.
+fn reproduce(root: &Path, instances: impl Iterator<Item = RoverInstance>) -> Vec<String> {
     let mut failures = Vec::new();
-    for params in RoverParams::family() {
-        let inst = generate(params).expect("family parameters are valid");
+    for inst in instances {
         let dir = root.join(&inst.name);
         if regenerate() {
             inst.write_to(&dir).expect("write instance");
@@ -66,6 +90,17 @@ fn committed_instances_are_reproduced_byte_for_byte() {
             }
         }
     }
+    failures
+}
+
+#[test]
+fn committed_instances_are_reproduced_byte_for_byte() {
+    let family = RoverParams::family().map(|p| generate(p).expect("family parameters are valid"));
+    let mut failures = reproduce(&rover_dir(), family);
+    failures.extend(reproduce(
+        &variant_dir(Variant::Resources),
+        bundled_resource_instances().into_iter(),
+    ));
     assert!(
         failures.is_empty(),
         "committed rover instances differ from the generator \
@@ -77,8 +112,19 @@ fn committed_instances_are_reproduced_byte_for_byte() {
 #[test]
 fn rover_folder_holds_exactly_the_family() {
     let expected: BTreeSet<String> = RoverParams::family().map(|p| p.name()).collect();
+    assert_eq!(instance_dirs(&rover_dir()), expected);
+    let bundled: BTreeSet<String> = bundled_resource_instances()
+        .into_iter()
+        .map(|i| i.name)
+        .collect();
+    assert_eq!(instance_dirs(&variant_dir(Variant::Resources)), bundled);
+}
+
+/// The instance directories of a family folder, each holding exactly the two files; besides
+/// them only a README.md.
+fn instance_dirs(root: &Path) -> BTreeSet<String> {
     let mut dirs = BTreeSet::new();
-    for entry in fs::read_dir(rover_dir()).expect("problems/rover exists") {
+    for entry in fs::read_dir(root).unwrap_or_else(|e| panic!("{}: {e}", root.display())) {
         let entry = entry.expect("readable directory entry");
         let name = entry.file_name().to_string_lossy().into_owned();
         if entry.path().is_dir() {
@@ -95,10 +141,10 @@ fn rover_folder_holds_exactly_the_family() {
             assert_eq!(files, [DOMAIN_FILE, PROBLEM_FILE], "files of {name}");
             dirs.insert(name);
         } else {
-            assert_eq!(name, "README.md", "unexpected file in problems/rover");
+            assert_eq!(name, "README.md", "unexpected file in {}", root.display());
         }
     }
-    assert_eq!(dirs, expected);
+    dirs
 }
 
 #[test]
@@ -245,7 +291,16 @@ struct Send {
 /// the PTU and take the picture while still: C2; move the PTU back before the next drive:
 /// C1), and `sends` are the Communicating tokens in time order (after their picture: C3,
 /// while the robot stands at a picture location: C4, inside a Visible window: C5).
-fn hand_plan(inst: &keen::rover::RoverInstance, sends: &[Send]) -> Stnu {
+///
+/// For the resource variant, the plan also recharges once at every location but the last,
+/// after the PTU is back at (0, 0) and before the robot leaves (R3, R4), and the camera's
+/// and the radio's power requirements (R1, R2: each ends, at the executive's choice, after
+/// its activity) never overlap: a send starts once the last picture taken has released its
+/// power and releases its own before the robot leaves. The battery's events then come in a
+/// fixed order (picture −60, recharge +60, picture −60, …): its level is 40 or 100 under
+/// every schedule, so the plan is resource-safe and its network decides its DC.
+fn hand_plan(inst: &RoverInstance, sends: &[Send]) -> Stnu {
+    let resources = inst.variant == Variant::Resources;
     let h = i64::from(inst.horizon);
     let max = i64::from(inst.params.max_activity());
     let mut net = Stnu::new();
@@ -265,9 +320,12 @@ fn hand_plan(inst: &keen::rover::RoverInstance, sends: &[Send]) -> Stnu {
         net.add_requirement(from, to, Some(min), None).unwrap();
     };
     let n = inst.pictures.len();
-    // (arrival, departure) at each picture's location; picture ends.
+    // (arrival, departure) at each picture's location; picture ends; when the camera's
+    // power requirement ends.
     let mut stay = Vec::new();
     let mut picture_end = Vec::new();
+    let mut camera_released = Vec::new();
+    let mut charger_idle_since = z;
     let mut ptu_safe_since = z;
     let mut previous_departure = None;
     for i in 0..n {
@@ -289,12 +347,27 @@ fn hand_plan(inst: &keen::rover::RoverInstance, sends: &[Send]) -> Stnu {
             after(&mut net, z, ts, 1); // the initial CamIdle lasts at least 1 s
         }
         picture_end.push(te);
+        let released = point(&mut net, format!("CameraPower{i}.e"));
+        after(&mut net, te, released, 0); // R1: TakingPicture DURING REQUIREMENT
+        camera_released.push(released);
         let departure = if i + 1 < n {
             let (bs, be) = activity(&mut net, "MovingBack", i);
             after(&mut net, te, bs, 0); // C2: TakingPicture.e <= PointingAt(pan, tilt).e
             ptu_safe_since = be;
             let d = point(&mut net, format!("Depart{i}"));
             after(&mut net, te, d, 0); // C2: TakingPicture.e <= At(x, y).e
+            if resources {
+                after(&mut net, released, d, 0);
+                let rs = point(&mut net, format!("Recharging{i}.s"));
+                let re = point(&mut net, format!("Recharging{i}.e"));
+                let length = i64::from(keen::rover::RECHARGE_DURATION);
+                net.add_requirement(rs, re, Some(length), Some(length))
+                    .unwrap();
+                after(&mut net, be, rs, 0); // R4: PointingAt(0, 0).s <= Recharging.s
+                after(&mut net, re, d, 0); // R4: Recharging.e <= At(x, y).e
+                after(&mut net, charger_idle_since, rs, 1); // ChargerIdle lasts 1 s
+                charger_idle_since = re;
+            }
             previous_departure = Some(d);
             Some(d)
         } else {
@@ -310,6 +383,16 @@ fn hand_plan(inst: &keen::rover::RoverInstance, sends: &[Send]) -> Stnu {
         after(&mut net, arrival, cs, 0); // C4: At(x, y).s <= Communicating.s
         if let Some(d) = departure {
             after(&mut net, ce, d, 0); // C4: Communicating.e <= At(x, y).e
+        }
+        if resources {
+            // R2 against R1: after the power of the picture taken here, and released
+            // before the robot leaves (so before the next picture's).
+            after(&mut net, camera_released[send.at], cs, 0);
+            let released = point(&mut net, format!("RadioPower{j}.e"));
+            after(&mut net, ce, released, 0);
+            if let Some(d) = departure {
+                after(&mut net, released, d, 0);
+            }
         }
         if let Some(w) = send.window.map(|w| inst.windows[w]) {
             after(&mut net, z, cs, i64::from(w.start)); // C5: Visible.s <= Communicating.s
@@ -362,11 +445,23 @@ fn send_choices(n: usize, k: usize) -> Vec<Vec<Send>> {
 /// instance: the relaxation every plan contains (the visits and the last picture's send,
 /// no windows) is not dynamically controllable, so no plan is (DC is monotone in added
 /// constraints). Every other instance: some hand-built plan is dynamically controllable.
+///
+/// The resource variant likewise, predicted by
+/// `RoverParams::min_worst_case_horizon_with_recharges`; its relaxation holds the recharges
+/// too. That relaxation is one order of the chain; the proof for every plan is the sum of
+/// the chain's longest durations (`src/rover.rs`), which the relaxation only illustrates.
 #[test]
 fn hand_built_plans_confirm_the_predicted_feasibility() {
     let mut unexpected = Vec::new();
-    for params in RoverParams::family() {
-        let inst = generate(params).unwrap();
+    let family = Variant::ALL
+        .into_iter()
+        .flat_map(|v| RoverParams::family().map(move |p| (v, p)));
+    for (variant, params) in family {
+        let inst = generate_variant(params, variant).unwrap();
+        let predicted_horizon = match variant {
+            Variant::Plain => params.min_worst_case_horizon(),
+            Variant::Resources => params.min_worst_case_horizon_with_recharges(),
+        };
         let n = inst.pictures.len();
         let dc = |sends: &[Send]| {
             check(&hand_plan(&inst, sends), Algorithm::Rul)
@@ -378,13 +473,186 @@ fn hand_built_plans_confirm_the_predicted_feasibility() {
             window: None,
             at: n - 1,
         }];
-        if params.min_worst_case_horizon() > params.horizon() {
+        let name = variant.instance_name(&params);
+        if predicted_horizon > params.horizon() {
             if dc(&relaxed) {
-                unexpected.push(format!("{}: the relaxation is DC", inst.name));
+                unexpected.push(format!("{name}: the relaxation is DC"));
             }
         } else if !send_choices(n, inst.windows.len()).iter().any(|s| dc(s)) {
-            unexpected.push(format!("{}: no hand-built plan is DC", inst.name));
+            unexpected.push(format!("{name}: no hand-built plan is DC"));
         }
     }
     assert!(unexpected.is_empty(), "{}", unexpected.join("\n"));
+}
+
+#[test]
+fn cli_prints_and_writes_the_resource_variant() {
+    let args = ["--pictures", "2", "--windows", "2", "--flex", "10"];
+    let mut full = vec!["gen", "rover", "--variant", "resources"];
+    full.extend(args);
+    let out = keen(&full);
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let params = RoverParams {
+        pictures: 2,
+        windows: 2,
+        flex: 10,
+    };
+    let inst = generate_variant(params, Variant::Resources).unwrap();
+    assert_eq!(String::from_utf8(out.stdout).unwrap(), inst.combined_text());
+    // `--variant plain` is the default: the paper's instance.
+    let mut plain = vec!["gen", "rover", "--variant", "plain"];
+    plain.extend(args);
+    let out = keen(&plain);
+    assert_eq!(
+        String::from_utf8(out.stdout).unwrap(),
+        generate(params).unwrap().combined_text()
+    );
+    let mut bad = vec!["gen", "rover", "--variant", "batteries"];
+    bad.extend(args);
+    let out = keen(&bad);
+    assert_eq!(out.status.code(), Some(2));
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        stderr.contains("possible values: plain, resources"),
+        "{stderr}"
+    );
+    let help = String::from_utf8(keen(&["gen", "--help"]).stdout).unwrap();
+    assert!(
+        help.contains("keen gen rover --variant resources --pictures 2 --windows 2 --flex 10"),
+        "{help}"
+    );
+}
+
+/// Every instance of the resource variant loads without an error or a warning (the front
+/// end's verdict, as `keen check` gives it), and the bundled ones pass `keen check` itself.
+#[test]
+fn resource_instances_check_clean() {
+    let mut failures = Vec::new();
+    for params in RoverParams::family() {
+        let inst = generate_variant(params, Variant::Resources).unwrap();
+        let a = domain_lang::lower::analyze(&inst.domain_text, Some(&inst.problem_text));
+        let (e, w) = (a.diagnostics.error_count(), a.diagnostics.warning_count());
+        if e + w > 0 || a.problem.is_none() {
+            failures.push(format!("{}: {e} error(s), {w} warning(s)", inst.name));
+        }
+    }
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+    for inst in bundled_resource_instances() {
+        let dir = variant_dir(Variant::Resources).join(&inst.name);
+        let (d, p) = (dir.join(DOMAIN_FILE), dir.join(PROBLEM_FILE));
+        let out = keen(&[
+            "check",
+            "--domain",
+            d.to_str().unwrap(),
+            "--problem",
+            p.to_str().unwrap(),
+        ]);
+        let stdout = String::from_utf8_lossy(&out.stdout);
+        assert_eq!(out.status.code(), Some(0), "{}: {stdout}", inst.name);
+        assert!(
+            stdout.contains("valid: 0 error(s), 0 warning(s)"),
+            "{}: {stdout}",
+            inst.name
+        );
+        assert!(
+            out.stderr.is_empty(),
+            "{}: {}",
+            inst.name,
+            String::from_utf8_lossy(&out.stderr)
+        );
+    }
+}
+
+/// What `keen plan` answers on a resource instance: a plan with `recharges` Recharging
+/// tokens, or none (`None`).
+fn expect_end_to_end(pictures: u32, windows: u32, flex: u32, recharges: Option<usize>) {
+    use keen::pipeline::{Pipeline, PipelineOptions, PlanStatus};
+    use keen::planner::temporal::Semantics;
+    use keen::tga::game::Verdict;
+    let params = RoverParams {
+        pictures,
+        windows,
+        flex,
+    };
+    let inst = generate_variant(params, Variant::Resources).unwrap();
+    let name = Variant::Resources.instance_name(&params);
+    let d = domain_lang::source::SourceFile::new(format!("{name}/{DOMAIN_FILE}"), inst.domain_text);
+    let p =
+        domain_lang::source::SourceFile::new(format!("{name}/{PROBLEM_FILE}"), inst.problem_text);
+    for semantics in [Semantics::Standard, Semantics::InstantaneousReaction] {
+        let report = Pipeline::new(PipelineOptions {
+            semantics,
+            runs: 5,
+            ..PipelineOptions::default()
+        })
+        .run_sources(&d, &p);
+        let plan = report.plan.as_ref().expect("the planner ran");
+        assert!(report.errors.is_empty(), "{name}: {:?}", report.errors);
+        let Some(recharges) = recharges else {
+            assert_eq!(plan.status, PlanStatus::NoPlan, "{name} {semantics}");
+            continue;
+        };
+        assert_eq!(
+            plan.status,
+            PlanStatus::Found,
+            "{name} {semantics}: {:?}",
+            plan.reason
+        );
+        let found = report.found_plan().unwrap();
+        let count = found.tokens().filter(|t| t.value == "Recharging").count();
+        assert_eq!(count, recharges, "{name} {semantics}: recharges");
+        let validation = report.validation.as_ref().expect("validated");
+        assert!(validation.valid, "{name}: {:?}", validation.violations);
+        let native = report.native_dc.as_ref().expect("native DC checked");
+        assert!(native.dynamically_controllable, "{name} {semantics}");
+        let game = report.game_dc.as_ref().expect("game DC checked");
+        assert_eq!(
+            game.verdict,
+            Verdict::Winning,
+            "{name} {semantics}: {game:?}"
+        );
+        assert_eq!(game.agrees, Some(true), "{name} {semantics}");
+        let sim = report.simulation.as_ref().expect("simulated");
+        assert_eq!(sim.violations, 0, "{name} {semantics}");
+    }
+}
+
+#[test]
+fn resource_variant_without_a_recharge_plans_validates_and_is_dc_both_ways() {
+    expect_end_to_end(1, 1, 10, Some(0));
+}
+
+#[test]
+fn resource_variant_with_one_recharge_plans_validates_and_is_dc_both_ways() {
+    expect_end_to_end(2, 1, 10, Some(1));
+}
+
+#[test]
+fn resource_variant_with_two_recharges_plans_validates_and_is_dc_both_ways() {
+    expect_end_to_end(3, 1, 0, Some(2));
+}
+
+/// The plain p2-w2-f20 has a DC plan; its resource twin has none: the recharge does not fit.
+#[test]
+fn resource_variant_infeasible_only_by_energy_has_no_plan() {
+    let plain = generate(RoverParams {
+        pictures: 2,
+        windows: 2,
+        flex: 20,
+    })
+    .unwrap();
+    let d = domain_lang::source::SourceFile::new("p2-w2-f20/rover.ddl", plain.domain_text);
+    let p = domain_lang::source::SourceFile::new("p2-w2-f20/rover.pdl", plain.problem_text);
+    let report = keen::pipeline::Pipeline::new(keen::pipeline::PipelineOptions {
+        runs: 1,
+        ..Default::default()
+    })
+    .run_sources(&d, &p);
+    assert!(report.found_plan().is_some(), "the plain instance plans");
+    expect_end_to_end(2, 2, 20, None);
 }

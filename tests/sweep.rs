@@ -5,7 +5,10 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 use std::time::Duration;
 
-use keen::sweep::{sweep, Grid, Status, SweepOptions, CSV_HEADER, FIGURES, OUTPUT_FILES};
+use keen::rover::Variant;
+use keen::sweep::{
+    sweep, Grid, Status, SweepOptions, CSV_HEADER, FIGURES, OUTPUT_FILES, VARIANT_COLUMNS,
+};
 use planner::temporal::Semantics;
 
 /// The small grid of the tests; game solves stop at a state limit (deterministic) long before
@@ -26,6 +29,7 @@ fn small() -> SweepOptions {
         game_timeout: Duration::from_secs(60),
         progress: false,
         semantics: Semantics::Standard,
+        variants: vec![Variant::Plain],
     }
 }
 
@@ -95,6 +99,11 @@ fn small_sweep_writes_every_file() {
     for (_, title) in FIGURES {
         assert!(md.contains(&format!("## {title}")), "{title} missing");
     }
+    // A plain sweep's report is the paper's: no trace of the variants.
+    assert!(
+        !md.contains("resources") && !md.contains("Recharging"),
+        "{md}"
+    );
     // Five figures, Figure 8 with two tables: six tables, plus the slowest-instances table.
     let tables = md.matches("| pictures (horizon) |").count();
     assert_eq!(tables, 6, "{md}");
@@ -312,4 +321,128 @@ fn the_sweep_runs_every_instance_in_its_semantics_and_says_so() {
         .flat_map(|t| &t.tokens)
         .filter_map(|tok| tok.start)
         .any(|x| x.fract() != 0.0));
+}
+
+/// `--variant plain,resources`: the resource rows follow the plain ones, the CSV gains the
+/// variant columns, every table a line per (variant, pictures), Figure 5 the nodes and
+/// recharges; the resource twin of a plain DC instance that cannot afford its recharge has
+/// no DC plan.
+#[test]
+fn the_resource_variant_joins_the_tables() {
+    let o = SweepOptions {
+        grid: Grid {
+            pictures: vec![1, 2],
+            windows: vec![1],
+            flex: vec![10, 20],
+        },
+        runs: 2,
+        variants: vec![Variant::Plain, Variant::Resources],
+        ..small()
+    };
+    let result = sweep(&o).unwrap();
+    let got: Vec<(&str, Status, Option<usize>)> = result
+        .rows
+        .iter()
+        .map(|r| (r.name.as_str(), r.status, r.recharges))
+        .collect();
+    use Status::{Controller as C, NoDcPlan as N};
+    assert_eq!(
+        got,
+        [
+            ("p1-w1-f10", C, Some(0)),
+            ("p1-w1-f20", C, Some(0)),
+            ("p2-w1-f10", C, Some(0)),
+            ("p2-w1-f20", C, Some(0)),
+            ("res-p1-w1-f10", C, Some(0)),
+            ("res-p1-w1-f20", C, Some(0)),
+            ("res-p2-w1-f10", C, Some(1)),
+            ("res-p2-w1-f20", N, None),
+        ],
+        "{:#?}",
+        result.rows
+    );
+    for r in &result.rows {
+        assert!(r.plan_nodes.is_some_and(|n| n > 0), "{}", r.name);
+        if r.status == C {
+            assert_eq!(
+                (r.native_dc, r.violations),
+                (Some(true), Some(0)),
+                "{}",
+                r.name
+            );
+        }
+    }
+    let dir = out_dir("variants");
+    result.write(&dir).unwrap();
+    let csv = std::fs::read_to_string(dir.join("results.csv")).unwrap();
+    let mut header: Vec<&str> = CSV_HEADER[..CSV_HEADER.len() - 1].to_vec();
+    header.extend(VARIANT_COLUMNS);
+    header.push("detail");
+    let lines: Vec<&str> = csv.lines().collect();
+    assert_eq!(lines[0], header.join(","));
+    let variant = header.iter().position(|h| *h == "variant").unwrap();
+    for l in &lines[1..] {
+        let cells: Vec<&str> = l.split(',').collect();
+        let expected = if cells[0].starts_with("res-") {
+            "resources"
+        } else {
+            "plain"
+        };
+        assert_eq!(cells[variant], expected, "{l}");
+    }
+    let md = std::fs::read_to_string(dir.join("results.md")).unwrap();
+    // Seven tables (the six of the figures and the nodes and recharges), each with a line
+    // per variant and picture count.
+    assert_eq!(md.matches("| pictures (horizon) |").count(), 7, "{md}");
+    assert_eq!(md.matches("| 2 (H 250, resources) |").count(), 7, "{md}");
+    assert_eq!(md.matches("| 2 (H 250) |").count(), 7, "{md}");
+    assert!(md.contains("planner nodes / `Recharging` tokens"), "{md}");
+    let svg = std::fs::read_to_string(dir.join("fig5-planning.svg")).unwrap();
+    assert!(svg.contains("10 s flex, resources"), "a series per variant");
+    let html = std::fs::read_to_string(dir.join("report.html")).unwrap();
+    assert!(html.contains("<details id=\"res-p2-w1-f10\">"));
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn cli_runs_the_resource_variant_and_rejects_unknown_ones() {
+    let dir = out_dir("cli-variant");
+    let out = keen()
+        .args(["sweep", "--variant", "resources"])
+        .args(["--pictures", "1", "--windows", "1", "--flex", "0"])
+        .args([
+            "--runs",
+            "1",
+            "--jobs",
+            "1",
+            "--max-states",
+            "1000",
+            "--out",
+        ])
+        .arg(&dir)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let csv = std::fs::read_to_string(dir.join("results.csv")).unwrap();
+    assert!(
+        csv.lines().nth(1).unwrap().starts_with("res-p1-w1-f0,"),
+        "{csv}"
+    );
+    assert_eq!(csv.lines().count(), 2, "{csv}");
+    std::fs::remove_dir_all(&dir).unwrap();
+    let out = keen()
+        .args([
+            "sweep",
+            "--variant",
+            "plain,batteries",
+            "--out",
+            "/nonexistent/never",
+        ])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
 }

@@ -12,7 +12,7 @@ use planner::time::Bound;
 
 use super::row::SweepRow;
 use super::run::Trace;
-use super::tables::{Axes, FIGURES};
+use super::tables::{variant_suffix, Axes, Key, FIGURES};
 use super::SweepError;
 
 type DrawResult<T> = Result<T, Box<dyn std::error::Error>>;
@@ -57,14 +57,24 @@ const LOG_FLOOR: f64 = 1e-6;
 
 fn series_of(rows: &[SweepRow], windows: u32, spec: &FigureSpec, ax: &Axes) -> Vec<Series> {
     let mut out = Vec::new();
-    let offsets = spec.measures.len();
-    for (mi, (suffix, dashed, value)) in spec.measures.iter().enumerate() {
+    let offsets = spec.measures.len() * ax.variants.len();
+    let variants = ax.variants.iter().enumerate();
+    for ((vi, &variant), (mi, (suffix, dashed, value))) in
+        variants.flat_map(|v| spec.measures.iter().enumerate().map(move |m| (v, m)))
+    {
         for (fi, &flex) in ax.flex.iter().enumerate() {
             // Measures of one flex side by side, so error bars do not hide each other.
-            let dx = (mi as f64 - (offsets as f64 - 1.0) / 2.0) * 0.08;
+            let slot = vi * spec.measures.len() + mi;
+            let dx = (slot as f64 - (offsets as f64 - 1.0) / 2.0) * 0.08;
             let mut points = Vec::new();
             for &p in &ax.pictures {
-                let Some(r) = super::tables::find(rows, p, windows, flex) else {
+                let key = Key {
+                    variant,
+                    pictures: p,
+                    windows,
+                    flex,
+                };
+                let Some(r) = super::tables::find(rows, key) else {
                     continue;
                 };
                 if let Some((v, sd)) = value(r) {
@@ -77,8 +87,9 @@ fn series_of(rows: &[SweepRow], windows: u32, spec: &FigureSpec, ax: &Axes) -> V
                 }
             }
             out.push(Series {
-                label: format!("{flex} s flex{suffix}"),
-                color: color(fi),
+                label: format!("{flex} s flex{suffix}{}", variant_suffix(variant)),
+                // A variant's series take the next hues after the previous variant's.
+                color: color(fi + vi * ax.flex.len()),
                 dashed: *dashed,
                 points,
             });

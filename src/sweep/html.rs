@@ -79,8 +79,11 @@ fn table_html(t: &Table) -> String {
 /// Every row with every CSV column.
 fn rows_table(result: &SweepResult) -> Table {
     Table {
-        header: tables::CSV_HEADER.iter().map(|h| h.to_string()).collect(),
-        rows: result.rows.iter().map(tables::csv_cells).collect(),
+        header: tables::csv_header(&result.rows)
+            .iter()
+            .map(|h| h.to_string())
+            .collect(),
+        rows: tables::csv_rows(&result.rows),
     }
 }
 

@@ -1,8 +1,12 @@
 //! `keen sweep`: the paper's benchmark (§6, DESIGN §7) in one call.
 //!
-//! Model. A [`Grid`] of rover instances (pictures × windows × flex, in that order) is run
+//! Model. A [`Grid`] of rover instances (pictures × windows × flex, in that order), for each
+//! of the chosen [`Variant`]s of the family (variant-major, the plain family first), is run
 //! through the single pipeline ([`crate::pipeline::Pipeline`]) on a local rayon pool of
-//! `jobs` threads. Each instance becomes one [`SweepRow`] (the measures of Figures 4–8) and
+//! `jobs` threads. A sweep of the plain family alone writes the paper's files as they always
+//! were; another variant adds its rows to every table and chart, the columns
+//! [`VARIANT_COLUMNS`] to `results.csv` and a table of planner nodes and recharges to
+//! Figure 5. Each instance becomes one [`SweepRow`] (the measures of Figures 4–8) and
 //! one [`InstanceDetail`] (its flexible plan and the traces of its simulated runs, for the
 //! HTML report). An instance that fails, panics or outlives its timeout is recorded as such
 //! and never stops the sweep. Rows keep the grid's order, and every field except the timings
@@ -41,12 +45,14 @@ use std::time::Duration;
 
 use planner::temporal::Semantics;
 
+use crate::rover::Variant;
+
 pub use grid::{parse_axis, Grid};
 pub use row::{MeanSd, Status, SweepRow};
 pub use run::{
     pipeline_options, run_instance, InstanceDetail, InstanceOutcome, Stage, TokenTimes, Trace,
 };
-pub use tables::{csv, markdown, CSV_HEADER, FIGURES};
+pub use tables::{csv, csv_header, markdown, CSV_HEADER, FIGURES, VARIANT_COLUMNS};
 
 /// Why a sweep could not run or write its results (a failing instance is a row, not this).
 #[derive(Debug, thiserror::Error)]
@@ -99,6 +105,9 @@ pub struct SweepOptions {
     pub progress: bool,
     /// The DC semantics of every instance (the paper's setting: instantaneous reaction).
     pub semantics: Semantics,
+    /// The members of the rover family to run, each over the whole grid (rows in this
+    /// order, variant-major).
+    pub variants: Vec<Variant>,
 }
 
 impl Default for SweepOptions {
@@ -115,6 +124,7 @@ impl Default for SweepOptions {
             game_timeout: Duration::from_secs(10),
             progress: false,
             semantics: Semantics::Standard,
+            variants: vec![Variant::Plain],
         }
     }
 }
@@ -195,6 +205,8 @@ pub fn sweep(opts: &SweepOptions) -> Result<SweepResult, SweepError> {
 /// The arguments of `keen sweep`, as typed.
 #[derive(Clone, Debug)]
 pub struct SweepRequest {
+    /// The members of the rover family (duplicates are run once, in [`Variant::ALL`] order).
+    pub variants: Vec<Variant>,
     /// Picture counts ([`parse_axis`]).
     pub pictures: String,
     /// Window counts.
@@ -248,6 +260,10 @@ impl SweepRequest {
             game_timeout: secs("game-timeout", self.game_timeout)?,
             progress: true,
             semantics: self.semantics,
+            variants: Variant::ALL
+                .into_iter()
+                .filter(|v| self.variants.contains(v))
+                .collect(),
         })
     }
 }

@@ -5,7 +5,7 @@ use serde::Serialize;
 use tga::game::Verdict;
 
 use crate::encode::ModelSize;
-use crate::rover::RoverParams;
+use crate::rover::{RoverParams, Variant};
 
 /// How an instance ended.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize)]
@@ -65,8 +65,10 @@ pub struct MeanSd {
 /// One instance of the sweep. Every field but the `*_s` timings is deterministic for a seed.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct SweepRow {
-    /// Instance name `p{N}-w{K}-f{F}`.
+    /// Instance name `p{N}-w{K}-f{F}` (resource variant: `res-p{N}-w{K}-f{F}`).
     pub name: String,
+    /// The member of the rover family.
+    pub variant: Variant,
     /// Pictures N.
     pub pictures: u32,
     /// Visibility windows K.
@@ -83,6 +85,10 @@ pub struct SweepRow {
     pub detail: String,
     /// Tokens of the plan (all timelines, observations included).
     pub plan_tokens: Option<usize>,
+    /// Search nodes the planner visited, whatever its outcome.
+    pub plan_nodes: Option<u64>,
+    /// `Recharging` tokens of the plan (the resource variant's; 0 in a plain plan).
+    pub recharges: Option<usize>,
     /// Size of the generated timed game (Fig. 4).
     pub model: Option<ModelSize>,
     /// The game's verdict on dynamic controllability (Unknown: a limit was reached).
@@ -121,9 +127,10 @@ pub struct SweepRow {
 impl SweepRow {
     /// A row with only the instance's identity, status and detail filled in (standard
     /// semantics until the sweep sets its own).
-    pub fn empty(params: RoverParams, status: Status, detail: String) -> Self {
+    pub fn empty(variant: Variant, params: RoverParams, status: Status, detail: String) -> Self {
         SweepRow {
-            name: params.name(),
+            name: variant.instance_name(&params),
+            variant,
             pictures: params.pictures,
             windows: params.windows,
             flex: params.flex,
@@ -132,6 +139,8 @@ impl SweepRow {
             status,
             detail,
             plan_tokens: None,
+            plan_nodes: None,
+            recharges: None,
             model: None,
             game_verdict: None,
             game_states: None,

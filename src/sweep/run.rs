@@ -18,7 +18,7 @@ use crate::exec::{run_once, Controller, Nature, RunOutcome};
 use crate::pipeline::{
     Pipeline, PipelineOptions, PipelineReport, PlanStatus, Stage as PipelineStage, StageStatus,
 };
-use crate::rover::{RoverParams, DOMAIN_FILE, PROBLEM_FILE};
+use crate::rover::{RoverParams, Variant, DOMAIN_FILE, PROBLEM_FILE};
 
 use super::progress::Progress;
 pub use super::progress::Stage;
@@ -123,16 +123,23 @@ impl InstanceDetail {
     }
 }
 
+/// The value whose tokens [`SweepRow::recharges`] counts.
+const RECHARGING: &str = "Recharging";
+
 /// The row of one instance from its pipeline report.
-impl From<(RoverParams, &PipelineReport)> for SweepRow {
-    fn from((params, report): (RoverParams, &PipelineReport)) -> SweepRow {
+impl From<(Variant, RoverParams, &PipelineReport)> for SweepRow {
+    fn from((variant, params, report): (Variant, RoverParams, &PipelineReport)) -> SweepRow {
         let (status, detail) = status_of(report);
-        let mut row = SweepRow::empty(params, status, detail);
+        let mut row = SweepRow::empty(variant, params, status, detail);
+        row.plan_nodes = report.plan.as_ref().map(|p| p.stats.nodes);
         let plan = report
             .plan
             .as_ref()
             .filter(|p| p.status == PlanStatus::Found);
         row.plan_tokens = plan.map(|p| p.tokens);
+        row.recharges = report
+            .found_plan()
+            .map(|p| p.tokens().filter(|t| t.value == RECHARGING).count());
         if let Some(g) = &report.game_dc {
             row.model = Some(g.model);
             row.game_verdict = Some(g.verdict);
@@ -271,15 +278,17 @@ pub fn pipeline_options(opts: &SweepOptions) -> PipelineOptions {
 /// One instance: generated in memory, through the pipeline, its row and detail.
 pub fn run_instance(
     pipeline: &Pipeline,
+    variant: Variant,
     params: RoverParams,
     stage: &Stage,
 ) -> Result<InstanceOutcome, String> {
     stage.enter("generate");
-    let inst = crate::rover::generate(params).map_err(|e| e.to_string())?;
-    let d = SourceFile::new(format!("{}/{DOMAIN_FILE}", inst.name), inst.domain_text);
-    let p = SourceFile::new(format!("{}/{PROBLEM_FILE}", inst.name), inst.problem_text);
+    let inst = crate::rover::generate_variant(params, variant).map_err(|e| e.to_string())?;
+    let dir = variant.instance_name(&params);
+    let d = SourceFile::new(format!("{dir}/{DOMAIN_FILE}"), inst.domain_text);
+    let p = SourceFile::new(format!("{dir}/{PROBLEM_FILE}"), inst.problem_text);
     let report = pipeline.run_sources_observed(&d, &p, &|s| stage.enter(s.name()));
-    let mut row = SweepRow::from((params, &report));
+    let mut row = SweepRow::from((variant, params, &report));
     if row.status == Status::Controller {
         // The time-optimal controller is a second run of the pipeline: its controller and its
         // simulated runs replace the plain ones (Fig. 7 and 8b).
@@ -300,7 +309,7 @@ pub fn run_instance(
 
 pub(crate) fn pipeline_runner(opts: &SweepOptions) -> Runner {
     let pipeline = Pipeline::new(pipeline_options(opts));
-    Arc::new(move |params, stage| run_instance(&pipeline, params, stage))
+    Arc::new(move |variant, params, stage| run_instance(&pipeline, variant, params, stage))
 }
 
 /// One instance's result.
@@ -313,9 +322,9 @@ pub struct InstanceOutcome {
 }
 
 impl InstanceOutcome {
-    fn failed(params: RoverParams, status: Status, detail: String) -> Self {
+    fn failed(variant: Variant, params: RoverParams, status: Status, detail: String) -> Self {
         InstanceOutcome {
-            row: SweepRow::empty(params, status, detail),
+            row: SweepRow::empty(variant, params, status, detail),
             detail: InstanceDetail::default(),
         }
     }
@@ -323,7 +332,7 @@ impl InstanceOutcome {
 
 /// Runs one instance, reporting its stages; `Err` is an error row with that message.
 pub(crate) type Runner =
-    Arc<dyn Fn(RoverParams, &Stage) -> Result<InstanceOutcome, String> + Send + Sync>;
+    Arc<dyn Fn(Variant, RoverParams, &Stage) -> Result<InstanceOutcome, String> + Send + Sync>;
 
 fn panic_message(p: &(dyn std::any::Any + Send)) -> String {
     p.downcast_ref::<&str>()
@@ -335,12 +344,12 @@ fn panic_message(p: &(dyn std::any::Any + Send)) -> String {
 /// Runs `params` on its own thread and waits at most `opts.timeout`. A timed-out instance's
 /// thread is left to finish on its own stage limits; its result is discarded.
 fn run_one(
-    params: RoverParams,
+    (variant, params): (Variant, RoverParams),
     opts: &SweepOptions,
     runner: &Runner,
     progress: &Progress,
 ) -> InstanceOutcome {
-    let name = params.name();
+    let name = variant.instance_name(&params);
     let stage = progress.instance(&name);
     let (tx, rx) = mpsc::channel();
     let t0 = Instant::now();
@@ -350,22 +359,29 @@ fn run_one(
         std::thread::Builder::new()
             .name(format!("sweep {name}"))
             .spawn(move || {
-                let r = catch_unwind(AssertUnwindSafe(|| runner(params, &stage)));
+                let r = catch_unwind(AssertUnwindSafe(|| runner(variant, params, &stage)));
                 // The receiver is gone after a timeout: nobody wants the late result.
                 let _ = tx.send(r.map_err(|p| panic_message(p.as_ref())));
             })
     };
     let mut out = match spawned {
-        Err(e) => {
-            InstanceOutcome::failed(params, Status::Error, format!("cannot start a thread: {e}"))
-        }
+        Err(e) => InstanceOutcome::failed(
+            variant,
+            params,
+            Status::Error,
+            format!("cannot start a thread: {e}"),
+        ),
         Ok(_detached) => match rx.recv_timeout(opts.timeout) {
             Ok(Ok(Ok(o))) => o,
-            Ok(Ok(Err(msg))) => InstanceOutcome::failed(params, Status::Error, msg),
-            Ok(Err(panic)) => {
-                InstanceOutcome::failed(params, Status::Error, format!("panicked: {panic}"))
-            }
+            Ok(Ok(Err(msg))) => InstanceOutcome::failed(variant, params, Status::Error, msg),
+            Ok(Err(panic)) => InstanceOutcome::failed(
+                variant,
+                params,
+                Status::Error,
+                format!("panicked: {panic}"),
+            ),
             Err(RecvTimeoutError::Timeout) => InstanceOutcome::failed(
+                variant,
                 params,
                 Status::Limit,
                 format!(
@@ -375,6 +391,7 @@ fn run_one(
                 ),
             ),
             Err(RecvTimeoutError::Disconnected) => InstanceOutcome::failed(
+                variant,
                 params,
                 Status::Error,
                 "the instance's thread ended without a result".into(),
@@ -399,7 +416,18 @@ pub(crate) fn sweep_with(opts: &SweepOptions, runner: Runner) -> Result<SweepRes
     if opts.timeout.is_zero() {
         return Err(SweepError::Options("--timeout must be positive".into()));
     }
-    let instances = opts.grid.instances()?;
+    if opts.variants.is_empty() {
+        return Err(SweepError::Options(
+            "--variant needs at least one variant".into(),
+        ));
+    }
+    // Variant-major: the plain rows first, as a plain sweep writes them.
+    let grid = opts.grid.instances()?;
+    let instances: Vec<(Variant, RoverParams)> = opts
+        .variants
+        .iter()
+        .flat_map(|&v| grid.iter().map(move |&p| (v, p)))
+        .collect();
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(opts.jobs)
         .thread_name(|i| format!("sweep-worker-{i}"))
@@ -410,7 +438,7 @@ pub(crate) fn sweep_with(opts: &SweepOptions, runner: Runner) -> Result<SweepRes
     let outcomes: Vec<InstanceOutcome> = pool.install(|| {
         instances
             .par_iter()
-            .map(|p| run_one(*p, opts, &runner, &progress))
+            .map(|&i| run_one(i, opts, &runner, &progress))
             .collect()
     });
     progress.finish();
@@ -450,26 +478,31 @@ mod tests {
             game_timeout: Duration::from_millis(100),
             progress: false,
             semantics: planner::temporal::Semantics::Standard,
+            variants: vec![Variant::Plain],
         }
     }
 
     /// A runner that misbehaves on chosen instances: the driver records each and goes on.
     #[test]
     fn failures_panics_and_timeouts_are_rows() {
-        let runner: Runner = Arc::new(|p: RoverParams, stage: &Stage| match (p.windows, p.flex) {
-            (1, 10) => panic!("boom on {}", p.name()),
-            (2, 0) => Err("no luck".to_string()),
-            (3, 10) => {
-                stage.enter("planning");
-                std::thread::sleep(Duration::from_secs(5));
-                Err("should have timed out".into())
-            }
-            _ => Ok(InstanceOutcome::failed(
-                p,
-                Status::Controller,
-                String::new(),
-            )),
-        });
+        let runner: Runner =
+            Arc::new(
+                |v, p: RoverParams, stage: &Stage| match (p.windows, p.flex) {
+                    (1, 10) => panic!("boom on {}", p.name()),
+                    (2, 0) => Err("no luck".to_string()),
+                    (3, 10) => {
+                        stage.enter("planning");
+                        std::thread::sleep(Duration::from_secs(5));
+                        Err("should have timed out".into())
+                    }
+                    _ => Ok(InstanceOutcome::failed(
+                        v,
+                        p,
+                        Status::Controller,
+                        String::new(),
+                    )),
+                },
+            );
         let r = sweep_with(&opts(), runner).unwrap();
         let got: Vec<(String, Status)> =
             r.rows.iter().map(|r| (r.name.clone(), r.status)).collect();
@@ -496,8 +529,9 @@ mod tests {
 
     #[test]
     fn bad_options_are_errors() {
-        let ok: Runner = Arc::new(|p: RoverParams, _: &Stage| {
+        let ok: Runner = Arc::new(|v, p: RoverParams, _: &Stage| {
             Ok(InstanceOutcome::failed(
+                v,
                 p,
                 Status::Controller,
                 String::new(),
@@ -508,6 +542,10 @@ mod tests {
             SweepOptions { runs: 0, ..opts() },
             SweepOptions {
                 timeout: Duration::ZERO,
+                ..opts()
+            },
+            SweepOptions {
+                variants: vec![],
                 ..opts()
             },
         ] {

@@ -7,6 +7,7 @@ use tga::game::Verdict;
 
 use super::row::{MeanSd, Status, SweepRow};
 use super::SweepResult;
+use crate::rover::Variant;
 
 /// The columns of `results.csv`, in order.
 pub const CSV_HEADER: [&str; 29] = [
@@ -41,6 +42,27 @@ pub const CSV_HEADER: [&str; 29] = [
     "detail",
 ];
 
+/// The columns a sweep with a non-plain variant adds before `detail` (a plain sweep writes
+/// [`CSV_HEADER`] alone, the paper's table as it always was).
+pub const VARIANT_COLUMNS: [&str; 3] = ["variant", "plan_nodes", "recharges"];
+
+/// Whether the rows need [`VARIANT_COLUMNS`].
+fn has_variants(rows: &[SweepRow]) -> bool {
+    rows.iter().any(|r| r.variant != Variant::Plain)
+}
+
+/// The columns of the rows' `results.csv`: [`CSV_HEADER`], with [`VARIANT_COLUMNS`] before
+/// `detail` when a row is not of the plain family.
+pub fn csv_header(rows: &[SweepRow]) -> Vec<&'static str> {
+    let mut h = CSV_HEADER.to_vec();
+    if has_variants(rows) {
+        let detail = h.pop();
+        h.extend(VARIANT_COLUMNS);
+        h.extend(detail);
+    }
+    h
+}
+
 fn opt<T: ToString>(v: Option<T>) -> String {
     v.map(|v| v.to_string()).unwrap_or_default()
 }
@@ -71,10 +93,11 @@ pub fn verdict_word(v: Verdict) -> &'static str {
     }
 }
 
-/// The cells of one row, in [`CSV_HEADER`] order, unquoted.
-pub(crate) fn csv_cells(r: &SweepRow) -> Vec<String> {
+/// The cells of one row, in [`csv_header`] order (`variants`: with [`VARIANT_COLUMNS`]),
+/// unquoted.
+pub(crate) fn csv_cells(r: &SweepRow, variants: bool) -> Vec<String> {
     let m = r.model;
-    vec![
+    let mut cells = vec![
         r.name.clone(),
         r.pictures.to_string(),
         r.windows.to_string(),
@@ -103,16 +126,30 @@ pub(crate) fn csv_cells(r: &SweepRow) -> Vec<String> {
         dur(r.optimal_goal_bound),
         opt(r.violations),
         format!("{:.6}", r.total_s),
-        r.detail.clone(),
-    ]
+    ];
+    if variants {
+        cells.extend([
+            r.variant.name().to_string(),
+            opt(r.plan_nodes),
+            opt(r.recharges),
+        ]);
+    }
+    cells.push(r.detail.clone());
+    cells
+}
+
+/// Every row's cells, in [`csv_header`] order.
+pub(crate) fn csv_rows(rows: &[SweepRow]) -> Vec<Vec<String>> {
+    let variants = has_variants(rows);
+    rows.iter().map(|r| csv_cells(r, variants)).collect()
 }
 
 /// `results.csv`: the header, then one line per row.
 pub fn csv(rows: &[SweepRow]) -> String {
-    let mut s = CSV_HEADER.join(",");
+    let mut s = csv_header(rows).join(",");
     s.push('\n');
-    for r in rows {
-        let line: Vec<String> = csv_cells(r).iter().map(|c| field(c)).collect();
+    for cells in csv_rows(rows) {
+        let line: Vec<String> = cells.iter().map(|c| field(c)).collect();
         s.push_str(&line.join(","));
         s.push('\n');
     }
@@ -121,6 +158,7 @@ pub fn csv(rows: &[SweepRow]) -> String {
 
 /// The distinct values of each axis present in the rows, sorted.
 pub(crate) struct Axes {
+    pub variants: Vec<Variant>,
     pub pictures: Vec<u32>,
     pub windows: Vec<u32>,
     pub flex: Vec<u32>,
@@ -128,23 +166,45 @@ pub(crate) struct Axes {
 
 impl Axes {
     pub(crate) fn of(rows: &[SweepRow]) -> Axes {
-        let axis = |f: fn(&SweepRow) -> u32| {
-            let mut v: Vec<u32> = rows.iter().map(f).collect();
+        fn axis<T: Ord>(rows: &[SweepRow], f: fn(&SweepRow) -> T) -> Vec<T> {
+            let mut v: Vec<T> = rows.iter().map(f).collect();
             v.sort_unstable();
             v.dedup();
             v
-        };
+        }
         Axes {
-            pictures: axis(|r| r.pictures),
-            windows: axis(|r| r.windows),
-            flex: axis(|r| r.flex),
+            variants: axis(rows, |r| r.variant),
+            pictures: axis(rows, |r| r.pictures),
+            windows: axis(rows, |r| r.windows),
+            flex: axis(rows, |r| r.flex),
         }
     }
 }
 
-pub(crate) fn find(rows: &[SweepRow], pictures: u32, windows: u32, flex: u32) -> Option<&SweepRow> {
-    rows.iter()
-        .find(|r| r.pictures == pictures && r.windows == windows && r.flex == flex)
+/// The row of one instance of one variant.
+#[derive(Clone, Copy)]
+pub(crate) struct Key {
+    pub variant: Variant,
+    pub pictures: u32,
+    pub windows: u32,
+    pub flex: u32,
+}
+
+pub(crate) fn find(rows: &[SweepRow], k: Key) -> Option<&SweepRow> {
+    rows.iter().find(|r| {
+        r.variant == k.variant
+            && r.pictures == k.pictures
+            && r.windows == k.windows
+            && r.flex == k.flex
+    })
+}
+
+/// The label of a variant's series and table lines: nothing for the plain family.
+pub(crate) fn variant_suffix(v: Variant) -> String {
+    match v {
+        Variant::Plain => String::new(),
+        v => format!(", {v}"),
+    }
 }
 
 /// What a cell shows when the measure is missing: why.
@@ -173,18 +233,27 @@ impl Table {
                 header.push(format!("{w} wind, {f} s flex"));
             }
         }
+        // A line per (variant, pictures), the plain family's first.
         let body = ax
-            .pictures
+            .variants
             .iter()
-            .map(|p| {
+            .flat_map(|&variant| ax.pictures.iter().map(move |&p| (variant, p)))
+            .filter(|&(variant, p)| rows.iter().any(|r| r.variant == variant && r.pictures == p))
+            .map(|(variant, p)| {
                 let horizon = rows
                     .iter()
-                    .find(|r| r.pictures == *p)
+                    .find(|r| r.pictures == p)
                     .map_or(0, |r| r.horizon);
-                let mut line = vec![format!("{p} (H {horizon})")];
-                for w in &ax.windows {
-                    for f in &ax.flex {
-                        line.push(match find(rows, *p, *w, *f) {
+                let mut line = vec![format!("{p} (H {horizon}{})", variant_suffix(variant))];
+                for &windows in &ax.windows {
+                    for &flex in &ax.flex {
+                        let key = Key {
+                            variant,
+                            pictures: p,
+                            windows,
+                            flex,
+                        };
+                        line.push(match find(rows, key) {
                             Some(r) => cell(r).unwrap_or_else(|| missing(r)),
                             None => String::new(),
                         });
@@ -245,14 +314,13 @@ pub const FIGURES: [(&str, &str); 5] = [
 /// The figures' tables in order, each with a caption saying what a cell holds; Figure 8
 /// has two, (a) plain and (b) time-optimal.
 pub(crate) fn figure_tables(rows: &[SweepRow]) -> Vec<(usize, String, Table)> {
-    vec![
+    let mut tables = vec![
         (
             0,
             "Cell: bytes of the `.xta` model / locations / edges / clocks.".into(),
             Table::of(rows, |r| {
-                r.model.map(|m| {
-                    format!("{} / {} / {} / {}", m.bytes, m.locations, m.edges, m.clocks)
-                })
+                r.model
+                    .map(|m| format!("{} / {} / {} / {}", m.bytes, m.locations, m.edges, m.clocks))
             }),
         ),
         (
@@ -260,6 +328,20 @@ pub(crate) fn figure_tables(rows: &[SweepRow]) -> Vec<(usize, String, Table)> {
             "Cell: planning time, seconds.".into(),
             Table::of(rows, |r| r.planning_s.map(fmt_s)),
         ),
+    ];
+    if has_variants(rows) {
+        tables.push((
+            1,
+            "Cell: planner nodes / `Recharging` tokens of the plan (N/A: no DC plan, proved)."
+                .into(),
+            Table::of(rows, |r| {
+                let nodes = r.plan_nodes?;
+                let recharges = r.recharges.map_or("–".into(), |n| n.to_string());
+                Some(format!("{nodes} / {recharges}"))
+            }),
+        ));
+    }
+    tables.extend([
         (
             2,
             "Cell: native STNU check / timed game, seconds (with the game's verdict when it is not `winning`).".into(),
@@ -296,7 +378,8 @@ pub(crate) fn figure_tables(rows: &[SweepRow]) -> Vec<(usize, String, Table)> {
                     .or(r.optimal_goal_bound.map(|w| format!("≤ {w:.0}")))
             }),
         ),
-    ]
+    ]);
+    tables
 }
 
 /// The sweep's settings and the counts per status, one sentence or item per line.
@@ -399,7 +482,7 @@ mod tests {
             windows: 1,
             flex,
         };
-        let mut r = SweepRow::empty(p, status, String::new());
+        let mut r = SweepRow::empty(Variant::Plain, p, status, String::new());
         if status == Status::Controller {
             r.planning_s = Some(0.5);
             r.execution = Some(MeanSd {
