@@ -39,13 +39,18 @@
 //!
 //! So the extreme usage or level over all schedules and all instants is the extreme weight of
 //! a closed set: the validator is **exact** (for bound amounts), for both kinds, not merely
-//! sufficient. Pairwise "may overlap" is not enough for a renewable (three requirements may
-//! overlap two by two, each pair in its own schedule, and never all three in one: a chain of
-//! windows); a cut is one schedule, so it never adds up activities that no single schedule runs
-//! together. The heaviest closed set is a maximum-weight closure, a minimum cut (Picard 1976;
-//! the resource envelope of Muscettola 2002), found here with Dinic's maximum flow over the
-//! `k` event points and their `O(k²)` precedence arcs `x → y` for `d(x, y) ≤ 0`: polynomial,
-//! with no search and no "not proven" outcome in theory.
+//! sufficient. For a renewable this agrees with the "may overlap" reading: requirements that
+//! may overlap two by two (`d(start_i, end_j) > 0` for every `i`, `j` of the set, `i = j`
+//! included) all overlap in one schedule, since every cycle of the strict system
+//! `start_i < end_j` is a sum of segments `end_j → start_i ⇝ end_k`, each weighing at least
+//! `d(start_i, end_k) > 0`. The cliques of that relation are exactly the sets of requirements
+//! that some schedule holds at one instant (no "chain of windows" of three pairwise
+//! overlapping requirements escapes it; `planner/tests/validate_resources.rs` has both cases),
+//! and the cut finds the heaviest of them without enumerating cliques. The heaviest closed set
+//! is a maximum-weight closure, a minimum cut (Picard 1976; the resource envelope of
+//! Muscettola 2002), found here with Dinic's maximum flow over the `k` event points and their
+//! `O(k²)` precedence arcs `x → y` for `d(x, y) ≤ 0`: polynomial, with no search and no "not
+//! proven" outcome in theory.
 //!
 //! **Witness.** A cut that breaks a bound is checked on its own before it is reported: its
 //! weight is summed again from its points, and its closedness, which is exactly the
