@@ -38,7 +38,11 @@ pub struct DcOutcome {
 
 /// Reads a network: GraphML when the text starts with `<`, our text format otherwise.
 pub fn read_network(name: &str, text: &str) -> Result<Stnu, planner::temporal::TemporalError> {
-    if text.trim_start().starts_with('<') {
+    if text
+        .trim_start_matches('\u{feff}')
+        .trim_start()
+        .starts_with('<')
+    {
         read_graphml(name, text)
     } else {
         read_text(name, text)
@@ -133,8 +137,11 @@ pub fn run(req: &DcRequest) -> DcOutcome {
         Ok(n) => n,
         Err(e) => return fail(e.to_string()),
     };
+    // RUL⁻ does not decide lower bounds 0 with instantaneous reaction: the report names the
+    // algorithm that decided.
+    let decided_by = req.algorithm.deciding(&net, req.semantics);
     let start = Instant::now();
-    let dc = match is_dc(&net, req.algorithm, req.semantics) {
+    let dc = match is_dc(&net, decided_by, req.semantics) {
         Ok(v) => v,
         Err(e) => return fail(e.to_string()),
     };
@@ -165,7 +172,7 @@ pub fn run(req: &DcRequest) -> DcOutcome {
             form.waits().len(),
         ));
     }
-    let algorithm = match req.algorithm {
+    let algorithm = match decided_by {
         Algorithm::Morris => "morris",
         Algorithm::Rul => "rul",
     };

@@ -196,6 +196,25 @@ pub enum Algorithm {
     Rul,
 }
 
+impl Algorithm {
+    /// The algorithm that decides `stnu` in `semantics` when `self` is asked: RUL⁻ only where
+    /// its rules hold, i.e. where every contingent lower bound of the reduced graph is
+    /// positive; Morris's algorithm for a non-rigid link of lower bound 0 with instantaneous
+    /// reaction (see *Lower bounds 0* on [`Semantics`]).
+    pub fn deciding(self, stnu: &Stnu, semantics: Semantics) -> Algorithm {
+        let zero = semantics == Semantics::InstantaneousReaction
+            && stnu
+                .contingents()
+                .iter()
+                .any(|c| c.lower == 0 && c.lower < c.upper);
+        if zero {
+            Algorithm::Morris
+        } else {
+            self
+        }
+    }
+}
+
 /// How an edge of a conflict uses its link.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "snake_case")]
@@ -278,8 +297,8 @@ pub fn check_with(
     algorithm: Algorithm,
     semantics: Semantics,
 ) -> Result<Verdict, TemporalError> {
+    let algorithm = algorithm.deciding(stnu, semantics);
     let mut net = Net::build(stnu, semantics)?;
-    let algorithm = applicable(&net, algorithm);
     let original = net.edges.len();
     let (dc, conflict) = match algorithm {
         Algorithm::Morris => match morris::morris(&mut net)? {
@@ -304,17 +323,6 @@ pub fn check_with(
     })
 }
 
-/// The algorithm that decides `net` as asked: RUL⁻ only where its rules hold, i.e. every
-/// contingent lower bound of the reduced graph is positive (see *Lower bounds 0* on
-/// [`Semantics`]); Morris's algorithm otherwise.
-fn applicable(net: &Net, asked: Algorithm) -> Algorithm {
-    if net.links.iter().any(|l| l.x == 0) {
-        Algorithm::Morris
-    } else {
-        asked
-    }
-}
-
 /// Only the verdict: no conflict is computed when the network is not DC (RUL⁻ keeps no path
 /// bookkeeping; [`check_with`] then runs Morris's algorithm for the explanation).
 pub fn is_dc(
@@ -323,7 +331,7 @@ pub fn is_dc(
     semantics: Semantics,
 ) -> Result<bool, TemporalError> {
     let mut net = Net::build(stnu, semantics)?;
-    match applicable(&net, algorithm) {
+    match algorithm.deciding(stnu, semantics) {
         Algorithm::Morris => Ok(morris::morris(&mut net)?.is_none()),
         Algorithm::Rul => rul::rul(&mut net),
     }
