@@ -65,7 +65,7 @@
 //! | W0203 | value declared without a `VALUE` block |
 //! | W0204 | constraint without variables that always holds |
 //! | W0205 | a second `PROBLEM` / a `DOMAIN` block in the problem input, ignored |
-//! | W0206 | a parameter variable repeated in a `VALUE` head, ignored (PLATINUm does): the name stays the first parameter's |
+//! | W0206 | a parameter variable repeated in a `VALUE` head, or within one `MEETS` successor over two types, ignored (PLATINUm does): the name stays the first parameter's |
 //! | W0207 | unknown timeline tag, ignored |
 //! | W0208 | `trex_external` on a timeline whose type a planned timeline shares: its activities are uncontrollable on both |
 //! | W0209 | contradictory timeline tags: the one leaving more to nature wins |
@@ -1945,26 +1945,40 @@ impl DomainLowerer {
                     }
                 }
                 // A head variable or an earlier argument of the same successor: equality.
-                let earlier = find_slot(head_vars, slot.name)
-                    .map(|h| {
-                        (
-                            TransitionParam::From(h.index),
-                            from_params[h.index as usize],
-                        )
-                    })
-                    .or_else(|| {
-                        find_slot(&vars, slot.name)
-                            .map(|e| (TransitionParam::To(e.index), to_params[e.index as usize]))
-                    });
-                match earlier {
-                    Some((q, ty_q)) => {
-                        if compatible(dom, ty_q, ty_j) {
-                            t.constraints.push(equality(dom, ty_j, q, p));
-                        } else {
-                            cx.push(var_type_clash(dom, &a.var, ty_q, ty_j));
-                        }
+                let head = find_slot(head_vars, slot.name).map(|h| {
+                    (
+                        TransitionParam::From(h.index),
+                        from_params[h.index as usize],
+                    )
+                });
+                let sibling = find_slot(&vars, slot.name);
+                let earlier = head.or_else(|| {
+                    sibling.map(|e| (TransitionParam::To(e.index), to_params[e.index as usize]))
+                });
+                match (earlier, sibling) {
+                    (Some((q, ty_q)), _) if compatible(dom, ty_q, ty_j) => {
+                        t.constraints.push(equality(dom, ty_j, q, p));
                     }
-                    None => vars.push(slot),
+                    // A name repeated within one successor over two types cannot mean an
+                    // equality; PLATINUm relates a successor's parameters only by written
+                    // constraints, so it loads the authors' `sir` domain
+                    // (`_DoStimulationAction(?s, ?e, ?s, ?r, ?t)`): read as in a head.
+                    (Some(_), Some(first)) if head.is_none() => cx.push(
+                        Diagnostic::warning(
+                            "W0206",
+                            format!("repeated parameter variable `{}`, ignored", a.var.text),
+                            a.var.span,
+                        )
+                        .with_secondary(first.var.span, "the name stays this parameter's")
+                        .with_note(format!(
+                            "the two parameters are of types `{}` and `{}`: they cannot be equal",
+                            dom.param_types[to_params[first.index as usize]].name,
+                            dom.param_types[ty_j].name
+                        ))
+                        .with_help("this parameter is unnamed: rename it to constrain it"),
+                    ),
+                    (Some((_, ty_q)), _) => cx.push(var_type_clash(dom, &a.var, ty_q, ty_j)),
+                    (None, _) => vars.push(slot),
                 }
             }
             transitions.push(t);
