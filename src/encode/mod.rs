@@ -176,13 +176,15 @@
 //! contingent point's real time and its observation (applying nature's change when it is
 //! observed would, e.g., let the controller consume at the tick it sees a production that
 //! happened a tick earlier: wrongly DC, `tests/encode_resources.rs`). So every change of `X`
-//! applies at tick `X' + D − δ(X) = T·r(X) + D`, its real time shifted by the constant `D`:
-//! the order and the coincidences of the real times are those of the game's ticks, and the
-//! change is applied after `X` is observed, so the game knows it. With `D − δ(X) = 0` (every
-//! point with instantaneous reaction, nature's points of the deepest chains) that is `X`'s
-//! own edges (the origin's changes go into the initial value); otherwise the change goes on
-//! an *effect point* `fx<X>`, controllable, in a lane of its own, tied to `X` by the
-//! requirement `fx − X ∈ [D − δ(X), D − δ(X)]` (ticks, added after the rewriting), which the
+//! on resource `r` applies at tick `X' + D_r − δ(X) = T·r(X) + D_r`, `D_r` the largest delay
+//! among `r`'s event points: its real time shifted by a constant of the resource, so the
+//! order and the coincidences of the real times of `r`'s events (all that its level depends
+//! on) are those of the game's ticks, and the change is applied after `X` is observed, so the
+//! game knows it. With `D_r − δ(X) = 0` (every point with instantaneous reaction, a resource
+//! whose events are all the controller's, nature's points of the deepest chains) that is
+//! `X`'s own edges (the origin's changes go into the initial value); otherwise the change
+//! goes on an *effect point* `fx<X>_<k>`, controllable, in a lane of its own, tied to `X` by
+//! the requirement `fx − X ∈ [k, k]`, `k = D_r − δ(X)` (ticks, added after the rewriting), which the
 //! Observer monitors like any other (guard `x_X ≥ k`, watch `x_X > k`): the controller must
 //! execute it at exactly that tick, it has no choice there, and nothing else constrains it,
 //! so it changes nothing but where the levels change. The ε argument of

@@ -108,10 +108,11 @@ pub(super) fn events(
 
 impl GameNet {
     /// Places the resource events on the rewritten network: each point's change applies
-    /// `D − δ(X)` ticks after its observation (at its real instant plus `D`; module docs,
-    /// *Resources*): on its own edges when that is 0 (on the initial level for the origin),
-    /// else on a controllable *effect point* tied to it by `[D − δ(X), D − δ(X)]`, one per
-    /// source point, in a lane of its own.
+    /// `D_r − δ(X)` ticks after its observation (at its real instant plus `D_r`, the largest
+    /// delay among the resource's points; module docs, *Resources*): on its own edges when
+    /// that is 0 (on the initial level for the origin), else on a controllable *effect point*
+    /// tied to it by `[D_r − δ(X), D_r − δ(X)]`, one per source point and delay, in a lane of
+    /// its own.
     pub(super) fn place_effects(
         &mut self,
         levels: Vec<Level>,
@@ -128,14 +129,20 @@ impl GameNet {
             observation_delays(n, links)
                 .ok_or_else(|| EncodeError::Plan("contingent links form a cycle".into()))?
         };
-        let big_d = eps.iter().copied().max().unwrap_or(0);
+        // One shift per resource: only the order of its own events matters to a level, so
+        // the deepest of its points sets it.
+        let mut shift = vec![0i64; levels.len()];
+        for ev in &events {
+            shift[ev.level] = shift[ev.level].max(eps[ev.point]);
+        }
         self.levels = levels;
-        let mut effect_point: Vec<Option<usize>> = vec![None; n];
+        let mut effect_point: std::collections::HashMap<(usize, i64), usize> =
+            std::collections::HashMap::new();
         let mut taken: std::collections::HashSet<String> =
             self.lanes.iter().map(|l| l.name.clone()).collect();
         for ev in events {
             let p = ev.point;
-            let late = big_d - eps[p];
+            let late = shift[ev.level] - eps[p];
             if late == 0 && Some(p) == self.origin {
                 let lv = &mut self.levels[ev.level];
                 lv.initial = lv
@@ -146,11 +153,11 @@ impl GameNet {
             }
             let point = if late == 0 {
                 p
-            } else if let Some(e) = effect_point[p] {
+            } else if let Some(&e) = effect_point.get(&(p, late)) {
                 e
             } else {
                 let e = self.names.len();
-                let mut name = format!("fx{p}");
+                let mut name = format!("fx{p}_{late}");
                 while !taken.insert(name.clone()) || self.names.contains(&name) {
                     name.push('_');
                 }
@@ -167,7 +174,7 @@ impl GameNet {
                     locations: vec!["w0".into(), "goal".into()],
                     statevar: None,
                 });
-                effect_point[p] = Some(e);
+                effect_point.insert((p, late), e);
                 e
             };
             self.effects.push(Effect { point, ..ev });
