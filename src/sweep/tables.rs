@@ -332,8 +332,7 @@ pub(crate) fn figure_tables(rows: &[SweepRow]) -> Vec<(usize, String, Table)> {
     if has_variants(rows) {
         tables.push((
             1,
-            "Cell: planner nodes / `Recharging` tokens of the plan (N/A: no DC plan, proved)."
-                .into(),
+            "Cell: planner nodes / `Recharging` tokens of the plan (`–`: no plan).".into(),
             Table::of(rows, |r| {
                 let nodes = r.plan_nodes?;
                 let recharges = r.recharges.map_or("–".into(), |n| n.to_string());
