@@ -276,3 +276,48 @@ fn the_exported_model_loads_back_with_its_levels() {
     }
     std::fs::remove_dir_all(&dir).ok();
 }
+
+/// The bundled resource rover instances, planned: the battery's consumption that the planner
+/// ties to the camera's token by `EQUALS` is merged into that token's point (the power bus's
+/// uses only contain the camera's and the radio's tokens, so they keep points of their own),
+/// no effect point in either semantics (the controller's events only), the game wins as the
+/// native check does, and the strategy controller, which executes the merged points with
+/// their lane's, keeps the levels.
+#[test]
+fn planned_resource_rovers_merge_the_activities_into_their_tokens() {
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("problems/rover-resources");
+    for inst in ["p1-w1-f10", "p3-w1-f0"] {
+        let read = |f: &str| std::fs::read_to_string(dir.join(inst).join(f)).unwrap();
+        let (d, p) = domain_lang::lower::load(&read("rover.ddl"), Some(&read("rover.pdl")))
+            .expect("the instance loads");
+        let p = p.expect("a problem");
+        let plan = match planner::search::plan(&d, &p, &Default::default()) {
+            Ok(planner::search::Outcome::Found { plan, .. }) => *plan,
+            other => panic!("{inst}: {other:?}"),
+        };
+        assert!(
+            planner::validate::validate(&d, &p, &plan).is_valid(),
+            "{inst}"
+        );
+        for sem in [Semantics::Standard, Semantics::InstantaneousReaction] {
+            let g = GameNet::from_plan(&plan, &d, sem).unwrap();
+            assert!(!g.merged.is_empty(), "{inst}");
+            let xta = g.to_model().unwrap().xta;
+            assert!(!xta.contains("process L_fx"), "{inst} {sem}");
+            assert!(xta.contains("lvl_Battery"), "{inst}");
+            let r = game_dc(&plan, &d, sem, &Default::default(), 0).unwrap();
+            assert_eq!(r.game, Verdict::Winning, "{inst} {sem}");
+            assert!(native(&plan, sem));
+            let c = Controller::strategy(plan.clone(), &d, sem, &Default::default()).unwrap();
+            let again = Controller::from_json(&c.to_json()).unwrap();
+            for nature in [Nature::Adversarial, Nature::Random] {
+                let s = simulate(&again, nature, 10, 4);
+                assert_eq!(
+                    s.violations, 0,
+                    "{inst} {sem} {nature:?}: {:?}",
+                    s.first_failure
+                );
+            }
+        }
+    }
+}

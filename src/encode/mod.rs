@@ -138,11 +138,16 @@
 //! `CONSUMPTION(a)` takes `a` at its start, a `PRODUCTION(a)` adds `a` at its end; the level
 //! after all the events of an instant must lie in `[min, max]`) are not lanes: their tokens
 //! overlap. Their activities' start and end points are ordinary points of the network; a
-//! point that some state variable's lane executes (the same `TimePointId`, e.g. by `EQUALS`)
-//! carries the resource change on that lane's edges, and any other point gets the lane of its
-//! own that every point outside a lane gets (`pt<i>`: a controllable edge, or nature's with
-//! the contingent link's bounds), read with the clocks the reductions choose, so an activity on
-//! lane points costs no automaton and no clock. Each resource is one `int[lo, hi] lvl_<tl>`:
+//! point that some state variable's lane executes (the same `TimePointId`) carries the
+//! resource change on that lane's edges, and so does a controller's activity point tied by
+//! `[0, 0]` to a point that is not nature's (the planner's `EQUALS`): it is merged into that
+//! point as pinned first starts are merged into the origin (`merge_points`: both run at one
+//! instant anyway, and nature's points are never a target, since the controller cannot
+//! execute at the instant of an observation it has not made; the strategy controller
+//! executes merged points with their target, `GameNet::merged`). Any other point gets the
+//! lane of its own that every point outside a lane gets (`pt<i>`: a controllable edge, or
+//! nature's with the contingent link's bounds), read with the clocks the reductions choose,
+//! so an activity on lane points costs no automaton and no clock. Each resource is one `int[lo, hi] lvl_<tl>`:
 //! the units held of a renewable (initially 0, bounds `[0, capacity]`), the level of a
 //! consumable (initially `initial`, bounds `[min, max]`). A point's edges (nominal and `viol!`
 //! copies alike) add its changes (`+a` at a requirement's start, `−a` at its end and at a
@@ -397,6 +402,9 @@ pub struct GameNet {
     pub levels: Vec<Level>,
     /// Level changes applied by the points' edges.
     pub effects: Vec<Effect>,
+    /// `(plan point, game point)`: resource points merged into another point than the
+    /// origin, executed by its edges (module docs, *Resources*).
+    pub merged: Vec<(usize, usize)>,
 }
 
 /// The generated model and its size (the measures of the paper's Fig. 4).
@@ -528,6 +536,7 @@ impl GameNet {
             scale: 1,
             levels: Vec::new(),
             effects: Vec::new(),
+            merged: Vec::new(),
         }
         .with_semantics(semantics)
     }
@@ -561,6 +570,11 @@ impl GameNet {
                 alias[r.to.index()] = 0;
             }
         }
+        resource::merge_points(plan, &mut alias);
+        let merged = (0..n)
+            .filter(|&p| alias[p] != p && alias[p] != 0)
+            .map(|p| (p, alias[p]))
+            .collect();
         let mut reqs = Vec::new();
         for r in &plan.network.requirements {
             let (from, to) = (alias[r.from.index()], alias[r.to.index()]);
@@ -593,7 +607,11 @@ impl GameNet {
         }
         let (levels, events) = resource::events(plan, &alias)?;
         let mut lanes = Vec::new();
-        let mut owner: Vec<bool> = alias.iter().map(|&a| a == 0).collect();
+        let mut owner: Vec<bool> = alias
+            .iter()
+            .enumerate()
+            .map(|(p, &a)| a != p || a == 0)
+            .collect();
         for tl in plan.timelines.iter().filter(|tl| tl.resource.is_none()) {
             // A timeline without tokens (an external one without observations: nature's,
             // stating nothing the plan relies on) has no point to execute: no lane, no StateVar,
@@ -658,6 +676,7 @@ impl GameNet {
             scale: 1,
             levels: Vec::new(),
             effects: Vec::new(),
+            merged,
         }
         .with_semantics(semantics)?;
         if !levels.is_empty() {

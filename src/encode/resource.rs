@@ -33,6 +33,84 @@ pub struct Effect {
     pub delta: i64,
 }
 
+/// Merges every point of a resource activity that is tied to a controllable point by
+/// `[0, 0]` (the planner states `EQUALS`, `STARTS-DURING [0, 0]` and the like so) into that
+/// point, as the origin's pinned first starts are merged into the origin: the controller
+/// executes both at one instant anyway, so one edge executing both, carrying the change,
+/// removes an automaton, its clock and an interleaving, and no strategy. Only the
+/// controller's resource points move, and only onto points that are not nature's (a point
+/// equal to nature's must be executed at an instant the controller does not know in
+/// advance: merging would give it that knowledge). `alias` maps plan points to game points
+/// (the origin's merges already in it) and gets the new ones; merges that would join two
+/// points some requirement keeps apart are undone (the network is inconsistent there, which
+/// the game reports as a loss, not as an error).
+pub(super) fn merge_points(plan: &Plan, alias: &mut [usize]) {
+    let n = alias.len();
+    let mut movable = vec![false; n];
+    for tl in plan.timelines.iter().filter(|t| t.resource.is_some()) {
+        for t in &tl.tokens {
+            for p in [t.start.index(), t.end.index()] {
+                movable[p] = p < n && !plan.network.time_points[p].contingent;
+            }
+        }
+    }
+    for tl in plan.timelines.iter().filter(|t| t.resource.is_none()) {
+        for t in &tl.tokens {
+            for p in [t.start.index(), t.end.index()] {
+                if p < n {
+                    movable[p] = false;
+                }
+            }
+        }
+    }
+    movable[0] = false;
+    if !movable.iter().any(|&m| m) {
+        return;
+    }
+    let before = alias.to_vec();
+    let find = |alias: &[usize], mut p: usize| {
+        while alias[p] != p {
+            p = alias[p];
+        }
+        p
+    };
+    let nature = |p: usize| plan.network.time_points[p].contingent;
+    loop {
+        let mut changed = false;
+        for r in &plan.network.requirements {
+            let pinned = r.bounds.lb.as_finite() == Some(0) && r.bounds.ub.as_finite() == Some(0);
+            let (a, b) = (find(alias, r.from.index()), find(alias, r.to.index()));
+            if !pinned || a == b {
+                continue;
+            }
+            let (x, y) = if movable[b] && !nature(a) {
+                (b, a)
+            } else if movable[a] && !nature(b) {
+                (a, b)
+            } else {
+                continue;
+            };
+            alias[x] = y;
+            changed = true;
+        }
+        if !changed {
+            break;
+        }
+    }
+    for p in 0..n {
+        alias[p] = find(alias, p);
+    }
+    let apart = plan.network.requirements.iter().any(|r| {
+        let (lo, hi) = (r.bounds.lb.as_finite(), r.bounds.ub.as_finite());
+        alias[r.from.index()] == alias[r.to.index()]
+            && before[r.from.index()] != before[r.to.index()]
+            && (lo.is_some_and(|l| l > 0) || hi.is_some_and(|h| h < 0))
+    });
+    if apart {
+        alias.copy_from_slice(&before);
+    }
+}
+
 /// The resource events of `plan` on game points (`alias`: plan point → game point), before
 /// the semantics' rewriting, and the levels they change.
 pub(super) fn events(

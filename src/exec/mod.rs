@@ -44,7 +44,8 @@
 //! A strategy controller has `"kind": { "type": "tga_strategy" }` and a `game` member
 //! ([`GameFile`]): `scale` (ticks per plan unit), `model` (the `.xta` text of the game),
 //! `query`, `lanes` (for each Plan automaton its process name, the plan time points its
-//! edges execute and its location names) and `strategy` (tga's JSON form of the winning
+//! edges execute and its location names), `merged` (pairs `[point, with]`: a resource
+//! activity's point that the game executes with another one; absent when none) and `strategy` (tga's JSON form of the winning
 //! strategy: per discrete state, `locations`, `variables` and `rules` of `rank`, `zone`,
 //! `action` `goal` / `wait` / `take` with the `transition`). Loading parses the model and
 //! resolves every rule's zone and move against it; no solving.
@@ -289,6 +290,11 @@ impl Controller {
                 model: model.xta.clone(),
                 query: model.query.clone(),
                 lanes,
+                merged: game
+                    .merged
+                    .iter()
+                    .map(|&(p, q)| [p as u32, q as u32])
+                    .collect(),
                 strategy: strategy.to_json(),
             }),
         })

@@ -29,6 +29,10 @@ pub struct GameFile {
     pub query: String,
     /// The Plan automata: which plan time point each edge executes.
     pub lanes: Vec<LaneFile>,
+    /// `[point, with]`: plan time points the game executes with another one (resource
+    /// activities' points merged into the point they equal, `crate::encode`'s *Resources*).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub merged: Vec<[u32; 2]>,
     /// The winning strategy (tga's JSON form: rules per discrete state, by rank).
     pub strategy: StrategyJson,
 }
@@ -81,6 +85,8 @@ pub(crate) struct Game {
     roles: Vec<Vec<Option<Role>>>,
     /// Plan points merged into the origin by the encoding: executed at tick 0.
     at_origin: Vec<TimePointId>,
+    /// Plan points executed with each point (merged into it by the encoding).
+    with: Vec<Vec<u32>>,
     observer: Option<ProcessId>,
     /// The StateVars' `bad` flag (a succession or a domain duration broken).
     bad_var: Option<usize>,
@@ -264,6 +270,15 @@ impl Game {
                 }
             }
         }
+        let mut with = vec![Vec::new(); n];
+        for &[p, q] in &file.merged {
+            let (Some(slot), Some(list)) = (in_lane.get_mut(p as usize), with.get_mut(q as usize))
+            else {
+                return Err(bad(format!("merged points {p}, {q}: no such time point")));
+            };
+            *slot = true;
+            list.push(p);
+        }
         let at_origin = (0..n)
             .filter(|&p| !in_lane[p])
             .map(|p| TimePointId(p as u32))
@@ -320,6 +335,7 @@ impl Game {
             contingent,
             roles,
             at_origin,
+            with,
             observer,
             bad_var,
             rules,
@@ -454,7 +470,8 @@ impl GameRun {
         Ok(true)
     }
 
-    /// The plan points a move executes, and whether by a requirement-breaking copy.
+    /// The plan points a move executes (with the points merged into them), and whether by
+    /// a requirement-breaking copy.
     fn executed(g: &Game, t: &Transition) -> Vec<(u32, bool)> {
         t.parts
             .iter()
@@ -462,6 +479,10 @@ impl GameRun {
                 Some(Role::Execute(x)) => Some((x, false)),
                 Some(Role::Violate(x)) => Some((x, true)),
                 _ => None,
+            })
+            .flat_map(|(x, v)| {
+                let also = g.with.get(x as usize).into_iter().flatten();
+                std::iter::once((x, v)).chain(also.map(move |&y| (y, v)))
             })
             .collect()
     }
