@@ -564,6 +564,42 @@ mod tests {
     }
 
     #[test]
+    fn resources_are_rows_with_their_levels() {
+        let d = "DOMAIN D { TEMPORAL_MODULE t = [0, 50], 50;
+            COMP_TYPE RenewableResource P (4)
+            COMP_TYPE ConsumableResource B (1, 9)
+            COMPONENT Pw { FLEXIBLE p(primitive) } : P;
+            COMPONENT Bt { FLEXIBLE b(primitive) } : B; }";
+        let r = check_sources(SourceFile::new("d.ddl", d), None);
+        assert!(r.is_valid(), "{}", render_text(&r));
+        let rows = &r.domain.as_ref().unwrap().resources;
+        let got: Vec<(&str, &str, i64, i64, i64, bool)> = rows
+            .iter()
+            .map(|r| {
+                (
+                    r.timeline.as_str(),
+                    r.kind,
+                    r.min,
+                    r.max,
+                    r.initial,
+                    r.initial_given,
+                )
+            })
+            .collect();
+        assert_eq!(
+            got,
+            [
+                ("Pw.p", "renewable", 0, 4, 4, true),
+                ("Bt.b", "consumable", 1, 9, 9, false)
+            ]
+        );
+        assert_eq!(rows[1].at, "d.ddl:3:42");
+        let text = render_text(&r);
+        assert!(text.contains("  resources:\n"), "{text}");
+        assert!(!text.contains("not supported"), "{text}");
+    }
+
+    #[test]
     fn errors_are_located_in_their_file() {
         let p = "PROBLEM P (DOMAIN D) {\n  f <fact> C.tl.Z() AT [0, 0] [1, 10] [1, 10];\n}";
         let r = check_sources(
