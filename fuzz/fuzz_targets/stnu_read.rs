@@ -19,8 +19,14 @@ fn text_names(net: &Stnu) -> bool {
 }
 
 fuzz_target!(|data: &[u8]| {
-    let Ok(src) = std::str::from_utf8(data) else { return };
-    let read = if src.trim_start_matches('\u{feff}').trim_start().starts_with('<') {
+    let Ok(src) = std::str::from_utf8(data) else {
+        return;
+    };
+    let read = if src
+        .trim_start_matches('\u{feff}')
+        .trim_start()
+        .starts_with('<')
+    {
         read_graphml("fuzz.stnu", src)
     } else {
         read_text("fuzz.txt", src)
@@ -31,7 +37,11 @@ fuzz_target!(|data: &[u8]| {
         let text = write_text(&net);
         let again = read_text("again.txt", &text)
             .unwrap_or_else(|e| panic!("written text does not read: {e}\n{text}"));
-        assert_eq!(write_text(&again), text, "text round trip changed the network");
+        assert_eq!(
+            write_text(&again),
+            text,
+            "text round trip changed the network"
+        );
         copies.push(again);
     }
     // The tool's format has no place for a requirement narrowing a link on its own pair
@@ -46,7 +56,11 @@ fuzz_target!(|data: &[u8]| {
         }
         Err(e) => {
             let e = e.to_string();
-            let refused = ["a second edge", "out of range", "the CSTNU Tool's infinities"];
+            let refused = [
+                "a second edge",
+                "out of range",
+                "the CSTNU Tool's infinities",
+            ];
             assert!(refused.iter().any(|r| e.contains(r)), "{e}\n{xml}");
         }
     }
@@ -54,9 +68,16 @@ fuzz_target!(|data: &[u8]| {
         return;
     }
     for sem in [Semantics::Standard, Semantics::InstantaneousReaction] {
-        let Ok(rul) = is_dc(&net, Algorithm::Rul, sem) else { continue };
+        let Ok(rul) = is_dc(&net, Algorithm::Rul, sem) else {
+            continue;
+        };
         if let Ok(morris) = is_dc(&net, Algorithm::Morris, sem) {
-            assert_eq!(morris, rul, "Morris and RUL⁻ disagree in {sem}:\n{}", write_text(&net));
+            assert_eq!(
+                morris,
+                rul,
+                "Morris and RUL⁻ disagree in {sem}:\n{}",
+                write_text(&net)
+            );
         }
         for copy in &copies {
             if let Ok(v) = is_dc(copy, Algorithm::Rul, sem) {
