@@ -946,7 +946,7 @@ fn resource_plans_agree_with_the_brute_force_oracle() {
     .expect("an empty domain")
     .0;
     let count = cases(300);
-    let tally = RefCell::new((0usize, 0usize, 0usize, 0usize));
+    let tally = RefCell::new((0usize, 0usize, 0usize, 0usize, 0usize));
     let mut runner = TestRunner::new_with_rng(
         Config {
             cases: count,
@@ -963,6 +963,11 @@ fn resource_plans_agree_with_the_brute_force_oracle() {
         net.levels = levels_of(&plan);
         let mut t = tally.borrow_mut();
         t.0 += 1;
+        let merges = keen::encode::GameNet::from_plan(&plan, &domain, Semantics::Standard)
+            .map_err(|e| TestCaseError::fail(format!("encoding: {e}")))?
+            .merged
+            .len();
+        t.4 += usize::from(merges > 0);
         for sem in [Semantics::Standard, Semantics::InstantaneousReaction] {
             let brute = match brute::decide(&net, brute_sem(sem), BRUTE_BUDGET) {
                 Ok(v) => v,
@@ -1011,10 +1016,10 @@ fn resource_plans_agree_with_the_brute_force_oracle() {
         }
         Ok(())
     });
-    let (n, skipped, won, resources_decide) = tally.into_inner();
+    let (n, skipped, won, resources_decide, merged) = tally.into_inner();
     eprintln!(
-        "resource plans: {n} cases, {skipped} verdicts skipped (limits), {won} won, \
-         {resources_decide} lost only by the resources, in {:.1} s",
+        "resource plans: {n} cases ({merged} with merged points), {skipped} verdicts skipped \
+         (limits), {won} won, {resources_decide} lost only by the resources, in {:.1} s",
         t0.elapsed().as_secs_f64()
     );
     if let Err(e) = result {
@@ -1028,9 +1033,10 @@ fn resource_plans_agree_with_the_brute_force_oracle() {
             TestError::Abort(why) => panic!("resource plans: aborted: {why}"),
         }
     }
-    // Coverage: both outcomes occur, and the resources decide some of the lost games.
+    // Coverage: both outcomes occur, the resources decide some of the lost games, and some
+    // activities' points are merged (a `[0, 0]` precedence).
     assert!(
-        won * 5 >= n && resources_decide * 10 >= n,
-        "{n} {won} {resources_decide}"
+        won * 5 >= n && resources_decide * 10 >= n && merged * 20 >= n,
+        "{n} {won} {resources_decide} {merged}"
     );
 }

@@ -140,8 +140,9 @@ pub struct Case {
     pub levels: (i64, i64),
     /// The activities.
     pub acts: Vec<Act>,
-    /// `(i, j)`: activity `j` starts at or after activity `i` ends.
-    pub before: Vec<(usize, usize)>,
+    /// `(i, j, meets)`: activity `j` starts at or after activity `i` ends (exactly then when
+    /// `meets`: the planner's `MEETS`, a `[0, 0]` link the encoding may merge).
+    pub before: Vec<(usize, usize, bool)>,
 }
 
 impl Case {
@@ -172,10 +173,10 @@ impl Case {
                 a.nature,
             ));
         }
-        for &(i, j) in &self.before {
+        for &(i, j, meets) in &self.before {
             let (i, j) = (i % points.len(), j % points.len());
             if i != j {
-                b.req(points[i].1, points[j].0, 0, None);
+                b.req(points[i].1, points[j].0, 0, meets.then_some(0));
             }
         }
         b.done()
@@ -202,7 +203,7 @@ pub fn case() -> impl Strategy<Value = Case> {
         prop_oneof![Just(None), (1i64..=3).prop_map(Some)],
         (0i64..=4, 0i64..=4),
         prop::collection::vec(act, 1..=3),
-        prop::collection::vec((0usize..3, 0usize..3), 0..=2),
+        prop::collection::vec((0usize..3, 0usize..3, any::<bool>()), 0..=2),
     )
         .prop_map(|(capacity, (initial, room), acts, before)| Case {
             capacity,
