@@ -25,8 +25,8 @@ that holds them.
 GOAC pair twice, plain and `--optimal`, and writes the table of execution durations (mean ± sd
 of the simulated runs) beside the paper's Fig. 8, and the model sizes beside its Fig. 4.
 
-`survey` runs `keen plan --only verify --allow-non-dc` on every pair without resources (the
-issue's measure) and sorts each answer into an outcome: `plan` (a consistent plan the validator
+`survey` runs `keen plan --only verify --allow-non-dc` on every pair without resources
+(`--resources only`: with them; `all`: both) and sorts each answer into an outcome: `plan` (a consistent plan the validator
 accepts), `no-plan` (the search proved none), `limit`, `input-error`, `bug`, `crash`, `timeout`.
 It prints the counts and, per outcome, the most common first lines of keen's answer.
 """
@@ -283,8 +283,8 @@ def outcome(rc, out):
 def survey(args):
     with open(os.path.join(args.corpus, "pairs.csv")) as f:
         rows = [r for r in csv.DictReader(f) if r["domain"]]
-    if not args.resources:
-        rows = [r for r in rows if r["resources"] == "0"]
+    wanted = {"without": ["0"], "only": ["1"], "all": ["0", "1"]}[args.resources]
+    rows = [r for r in rows if r["resources"] in wanted]
     if args.only:
         rows = [r for r in rows if args.only in r["problem"]]
 
@@ -312,7 +312,7 @@ def survey(args):
         w.writerows(results)
     counts = collections.Counter(r["outcome"] for r in results)
     total = len(results)
-    print(f"{total} pairs without resources" if not args.resources else f"{total} pairs")
+    print(f"{total} pairs ({args.resources} resources)")
     for k, v in counts.most_common():
         print(f"  {k:12} {v:5}  {100 * v / total:5.1f} %")
     for k in counts:
@@ -350,7 +350,8 @@ def main():
     s = runner("survey", 10)
     s.add_argument("--only", default="")
     s.add_argument("--top", type=int, default=8)
-    s.add_argument("--resources", action="store_true", help="survey pairs with resources too")
+    s.add_argument("--resources", choices=["without", "only", "all"], default="without",
+                   help="which pairs by their domain's resources")
     args = ap.parse_args()
     {"extract": extract, "goac": goac, "goac-table": goac_table, "survey": survey}[args.cmd](args)
 

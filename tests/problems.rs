@@ -80,8 +80,9 @@ fn every_file_under_problems_loads_without_diagnostics() {
     ddls.sort();
     pdls.sort();
     // 60 rover domains and the satellite domain; 60 rover problems and 3 satellite ones;
-    // the 4 bundled instances of the rover family's resource variant (tests/rover_gen.rs).
-    assert_eq!((ddls.len(), pdls.len()), (65, 67));
+    // the 4 bundled instances of the rover family's resource variant (tests/rover_gen.rs);
+    // the arms domain of problems/resources and its 3 problems (tests/cli_resources.rs).
+    assert_eq!((ddls.len(), pdls.len()), (66, 70));
 
     let mut failures = Vec::new();
     for ddl in &ddls {

@@ -748,7 +748,10 @@ impl Checker<'_> {
                                 ),
                             });
                         }
-                        if contingent.is_some() {
+                        // A resource activity is an effect at the points its rule gives it:
+                        // made by an uncontrollable token (`EQUALS` a `Charge`), it ends when
+                        // nature ends that token, at the same point.
+                        if contingent.is_some() && tl.resource.is_none() {
                             self.out.push(Violation {
                                 resource: None,
                                 kind: ViolationKind::Duration,

@@ -1419,6 +1419,25 @@ impl Search<'_> {
         Ok(best)
     }
 
+    /// A resource activity's point that a rule makes equal to another token's (`EQUALS`,
+    /// `MEETS` and the like) *is* that point in the plan: an activity made by a token happens
+    /// when the token's point happens, and if that point is nature's (the end of an
+    /// uncontrollable `Charge`), so is the activity's; two distinct points tied by `[0, 0]`
+    /// would have the controller execute one at the instant nature executes the other, which
+    /// no controller can under the standard semantics. Not when both are nature's (an STNU
+    /// point ends one contingent link).
+    fn merge_activity_point(&self, st: &mut State, a: u32, b: u32, x: u32, y: u32) {
+        let activity = |t: u32| self.levels[st.toks[t as usize].tl.index()].is_some();
+        if !activity(a) && !activity(b) {
+            return;
+        }
+        let (rx, ry) = (find(&st.uf, x), find(&st.uf, y));
+        let contingent = |r: u32| self.contingents.iter().any(|c| find(&st.uf, c.1) == r);
+        if rx != ry && !(contingent(rx) && contingent(ry)) {
+            st.uf[rx as usize] = ry;
+        }
+    }
+
     /// Apply one resolver of a resource flaw.
     fn resolve(&mut self, st: &mut State, fix: resource::Fix) -> Result<bool, Stop> {
         let point = |end: bool| if end { Point::End } else { Point::Start };
@@ -1631,6 +1650,9 @@ impl Search<'_> {
             });
             if !self.require(x, y, c.bounds)? {
                 return Ok(false);
+            }
+            if c.bounds == Interval::ZERO {
+                self.merge_activity_point(st, a, b, x, y);
             }
         }
         for mapped in self.rule_params(st, trigger, rule, assigned, newest) {
