@@ -24,7 +24,7 @@ fn the_free_problem_orders_the_power_and_adds_a_charge() {
         assert_eq!(code, 0, "{semantics}\n{out}\n{err}");
         for line in [
             "verify     ok",
-            "dc native  ok",
+            "with its resources (resource-safe in every schedule)",
             "agrees with the native check",
             "0 violation(s)",
         ] {

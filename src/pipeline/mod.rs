@@ -1031,6 +1031,12 @@ fn native_stage(run: &mut Run<'_>, plan: &Plan) -> Result<bool, u8> {
     };
     let dc = record.dynamically_controllable;
     let summary = match (&record.conflict, record.bounded) {
+        // The validator passed before this stage: the plan is resource-safe in every schedule,
+        // so a controller of its network is one of its resources too (the converse is the
+        // game's to decide: `keen::vv::resource_agreement`).
+        _ if dc && plan.timelines.iter().any(|t| t.resource.is_some()) => format!(
+            "dynamically controllable (RUL⁻, {semantics} semantics), with its resources (resource-safe in every schedule)"
+        ),
         _ if dc => format!("dynamically controllable (RUL⁻, {semantics} semantics)"),
         (_, false) => "NOT dynamically controllable: a contingent duration is unbounded".into(),
         (Some(c), _) => format!(
