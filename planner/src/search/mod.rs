@@ -655,36 +655,37 @@ fn post_to(stn: &mut Stn, x: u32, y: u32, b: Interval) -> Result<bool, Stop> {
     Ok(true)
 }
 
-/// The range network's distances from every activity's start and end, computed at once per
-/// flaw detection.
+/// The range network's distances among the activities' points that the flaw detection asks
+/// about, computed at once per detection.
 struct RangeDistances {
-    /// Per search point: its row in `rows`, when it is an activity's point.
-    row_of: Vec<Option<u32>>,
+    /// Per search point: its index among the points, when it is one.
+    index: Vec<Option<u32>>,
     rows: Vec<Vec<Option<i64>>>,
 }
 
 impl RangeDistances {
     fn new(stn: &Stn, points: &[u32]) -> Result<Self, Stop> {
-        let mut row_of = vec![None; stn.len()];
-        let mut sources = Vec::new();
+        let mut index = vec![None; stn.len()];
+        let mut tps = Vec::new();
         for &p in points {
-            if row_of[p as usize].is_none() {
-                row_of[p as usize] = Some(sources.len() as u32);
-                sources.push(temporal::TimePointId(p));
+            if index[p as usize].is_none() {
+                index[p as usize] = Some(tps.len() as u32);
+                tps.push(temporal::TimePointId(p));
             }
         }
         let rows = stn
-            .latest_from(&sources)
+            .distances_between(&tps, &tps)
             .map_err(|e| Stop::Error(PlanningError::Temporal(e.to_string())))?;
-        Ok(RangeDistances { row_of, rows })
+        Ok(RangeDistances { index, rows })
     }
 }
 
 impl resource::Distances for RangeDistances {
-    /// Only asked from activities' points (the rows computed).
+    /// Only asked between the points given (the rows computed).
     fn d(&self, x: u32, y: u32) -> Option<i64> {
-        let row = self.row_of.get(x as usize).copied().flatten()?;
-        self.rows[row as usize].get(y as usize).copied().flatten()
+        let i = self.index.get(x as usize).copied().flatten()?;
+        let j = self.index.get(y as usize).copied().flatten()?;
+        self.rows[i as usize][j as usize]
     }
 }
 
@@ -1376,7 +1377,7 @@ impl Search<'_> {
         }
         let points: Vec<u32> = all
             .iter()
-            .flat_map(|(_, acts)| acts.iter().flat_map(|a| [a.start, a.end]))
+            .flat_map(|(_, acts)| acts.iter().flat_map(resource::Activity::points))
             .collect();
         let dist = RangeDistances::new(self.rstn.as_ref().unwrap_or(&self.stn), &points)?;
         for (tl, acts) in all {

@@ -52,6 +52,15 @@ pub(super) struct Activity {
 }
 
 impl Activity {
+    /// The points the detection asks distances between: a requirement's start and end, a
+    /// consumable's event.
+    pub fn points(&self) -> Vec<u32> {
+        match self.kind {
+            ActivityKind::Requirement => vec![self.start, self.end],
+            _ => vec![self.event()],
+        }
+    }
+
     /// The instant a consumable's activity acts: a consumption's start, a production's end.
     fn event(&self) -> u32 {
         match self.kind {

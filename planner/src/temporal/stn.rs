@@ -225,31 +225,45 @@ impl Stn {
         backward: bool,
     ) -> Result<Vec<Option<i64>>, TemporalError> {
         self.check_id(source)?;
-        self.distances_over(&self.adjacency(backward), source, backward)
+        self.distances_over(&self.adjacency(backward), source, backward, None)
     }
 
-    /// [`Stn::latest`] from each of `sources`, sharing one adjacency: many sources at once.
-    pub fn latest_from(
+    /// `d(s, t)`, the greatest `t − s`, for each of `sources` (rows) and `targets` (columns);
+    /// `None` is +∞. One adjacency serves every source, and each search stops once its
+    /// targets are settled: many distances among a few points of a large network.
+    pub fn distances_between(
         &self,
         sources: &[TimePointId],
+        targets: &[TimePointId],
     ) -> Result<Vec<Vec<Option<i64>>>, TemporalError> {
         let adj = self.adjacency(false);
+        let mut mask = vec![false; self.names.len()];
+        for &t in targets {
+            self.check_id(t)?;
+            mask[t.index()] = true;
+        }
+        let wanted = mask.iter().filter(|&&m| m).count();
         sources
             .iter()
             .map(|&s| {
                 self.check_id(s)?;
-                self.distances_over(&adj, s, false)
+                let row = self.distances_over(&adj, s, false, Some((&mask, wanted)))?;
+                Ok(targets.iter().map(|t| row[t.index()]).collect())
             })
             .collect()
     }
 
+    /// Dijkstra over reduced costs from `source`; with `stop = (mask, k)`, it stops once the
+    /// `k` points of `mask` are settled (the other entries are then not final).
     fn distances_over(
         &self,
         adj: &[Vec<(u32, i64)>],
         source: TimePointId,
         backward: bool,
+        stop: Option<(&[bool], usize)>,
     ) -> Result<Vec<Option<i64>>, TemporalError> {
         let n = self.names.len();
+        let mut left = stop.map(|(_, k)| k);
         // Reduced costs w + π(from) − π(to) ≥ 0 (sign flipped when walking backward).
         let sign = if backward { -1 } else { 1 };
         let pi = |z: u32| sign * self.potential[z as usize];
@@ -260,6 +274,14 @@ impl Stn {
         while let Some(Reverse((d, s))) = heap.pop() {
             if reduced[s as usize] != Some(d) {
                 continue;
+            }
+            if let (Some((mask, _)), Some(k)) = (stop, left.as_mut()) {
+                if mask[s as usize] {
+                    *k -= 1;
+                    if *k == 0 {
+                        break;
+                    }
+                }
             }
             for &(t, w) in &adj[s as usize] {
                 let rc = add(add(w, pi(s))?, -pi(t))?;
