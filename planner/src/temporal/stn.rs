@@ -354,6 +354,37 @@ mod tests {
     }
 
     #[test]
+    fn distances_between_stop_early_yet_agree_with_full_searches() {
+        use rand::{Rng, SeedableRng};
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(7);
+        for _ in 0..200 {
+            let mut stn = Stn::new();
+            let n = rng.gen_range(2..12);
+            let ps: Vec<TimePointId> = (0..n).map(|i| stn.add_time_point(format!("{i}"))).collect();
+            for _ in 0..rng.gen_range(0..3 * n) {
+                let (a, b) = (ps[rng.gen_range(0..n)], ps[rng.gen_range(0..n)]);
+                // Keep the network consistent: undo an edge that closes a negative cycle.
+                stn.push();
+                if stn
+                    .add_constraint(a, b, rng.gen_range(-5..20))
+                    .unwrap()
+                    .is_err()
+                {
+                    stn.pop();
+                }
+            }
+            let some: Vec<TimePointId> = ps.iter().copied().filter(|_| rng.gen_bool(0.5)).collect();
+            let rows = stn.distances_between(&some, &some).unwrap();
+            for (i, &x) in some.iter().enumerate() {
+                let full = stn.latest(x).unwrap();
+                for (j, &y) in some.iter().enumerate() {
+                    assert_eq!(rows[i][j], full[y.index()]);
+                }
+            }
+        }
+    }
+
+    #[test]
     fn overflow_is_an_error() {
         let mut stn = Stn::new();
         let a = stn.add_time_point("a");
