@@ -1,4 +1,5 @@
-//! Planning time over the rover family (problems/rover, 60 instances).
+//! Planning time over the rover family (problems/rover, 60 instances), the bundled instances of
+//! its resource variant (problems/rover-resources) and the arms problems (problems/resources).
 //!
 //! A first pass plans every instance once with a 2 s limit and prints a table (outcome,
 //! milliseconds, nodes, backtracks, DC checks); then criterion times each instance that the
@@ -13,26 +14,39 @@ use criterion::{criterion_group, criterion_main, Criterion};
 use domain_lang::model::{Domain, Problem};
 use planner::search::{plan, Options, Outcome};
 
+fn load(name: String, ddl: PathBuf, pdl: PathBuf) -> (String, Domain, Problem) {
+    let d = std::fs::read_to_string(&ddl).unwrap();
+    let p = std::fs::read_to_string(&pdl).unwrap();
+    let (domain, problem) = domain_lang::lower::load(&d, Some(&p)).unwrap();
+    (name, domain, problem.unwrap())
+}
+
+/// The rover family (`p…`), its resource variant's bundled instances (`res-p…`) and the arms
+/// problems of `problems/resources` (`arms…`).
 fn instances() -> Vec<(String, Domain, Problem)> {
-    let root = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../problems/rover");
-    let mut dirs: Vec<PathBuf> = std::fs::read_dir(&root)
-        .expect("problems/rover")
-        .filter_map(|e| e.ok().map(|e| e.path()))
-        .filter(|p| p.join("rover.ddl").exists())
-        .collect();
-    dirs.sort();
-    dirs.into_iter()
-        .map(|dir| {
-            let d = std::fs::read_to_string(dir.join("rover.ddl")).unwrap();
-            let p = std::fs::read_to_string(dir.join("rover.pdl")).unwrap();
-            let (domain, problem) = domain_lang::lower::load(&d, Some(&p)).unwrap();
-            (
-                dir.file_name().unwrap().to_string_lossy().into_owned(),
-                domain,
-                problem.unwrap(),
-            )
-        })
-        .collect()
+    let problems = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../problems");
+    let mut out = Vec::new();
+    for (folder, prefix) in [("rover", ""), ("rover-resources", "res-")] {
+        let mut dirs: Vec<PathBuf> = std::fs::read_dir(problems.join(folder))
+            .expect("a problems folder")
+            .filter_map(|e| e.ok().map(|e| e.path()))
+            .filter(|p| p.join("rover.ddl").exists())
+            .collect();
+        dirs.sort();
+        out.extend(dirs.into_iter().map(|dir| {
+            let name = format!("{prefix}{}", dir.file_name().unwrap().to_string_lossy());
+            load(name, dir.join("rover.ddl"), dir.join("rover.pdl"))
+        }));
+    }
+    let arms = problems.join("resources");
+    for p in ["arms", "arms-overlap", "arms-dark"] {
+        out.push(load(
+            p.to_string(),
+            arms.join("arms.ddl"),
+            arms.join(format!("{p}.pdl")),
+        ));
+    }
+    out
 }
 
 fn bench(c: &mut Criterion) {
