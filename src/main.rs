@@ -493,10 +493,69 @@ enum Command {
         #[command(flatten)]
         semantics: SemanticsFlag,
     },
+    /// Print the long explanation of a diagnostic code (`error[E0209]` in `keen check`'s
+    /// output): what it means, an example that raises it, and the fix.
+    ///
+    /// Exit 0 when the code is known, 2 when it is not (with the nearest known code).
+    #[command(
+        after_help = "Example:\n  keen explain E0209\n  keen explain --list\n  keen explain --markdown > docs/codes.md"
+    )]
+    Explain {
+        /// The code, as diagnostics print it (`E0209`, `W0405`; case does not matter).
+        #[arg(required_unless_present_any = ["list", "markdown"])]
+        code: Option<String>,
+        /// List every code with its one-line summary.
+        #[arg(long, conflicts_with_all = ["code", "markdown"])]
+        list: bool,
+        /// Print every explanation as Markdown (the source of docs/codes.md).
+        #[arg(long, conflicts_with = "code")]
+        markdown: bool,
+    },
+}
+
+/// `keen explain`: the explanations are the library's ([`keen::domain_lang::codes`]); this
+/// only picks and prints.
+fn explain(code: Option<&str>, list: bool, markdown: bool) -> ExitCode {
+    use keen::domain_lang::codes;
+    if markdown {
+        print_out(&codes::render_markdown());
+        return ExitCode::from(keen::exit::OK);
+    }
+    if list {
+        let mut out = String::new();
+        for c in codes::CODES {
+            let retired = if c.retired { " (retired)" } else { "" };
+            out.push_str(&format!("{}  {}{retired}\n", c.code, c.summary));
+        }
+        print_out(&out);
+        return ExitCode::from(keen::exit::OK);
+    }
+    let code = code.unwrap_or_default();
+    match codes::find(code) {
+        Some(c) => {
+            print_out(&c.render_text());
+            ExitCode::from(keen::exit::OK)
+        }
+        None => {
+            let hint = match codes::suggest(code) {
+                Some(near) => format!("\n  = help: did you mean `{near}`?"),
+                None => String::new(),
+            };
+            print_err(&format!(
+                "error: `{code}` is not a diagnostic code of keen{hint}\n  = note: `keen explain --list` lists them\n"
+            ));
+            ExitCode::from(keen::exit::INPUT)
+        }
+    }
 }
 
 fn run(cli: Cli) -> ExitCode {
     match cli.command {
+        Command::Explain {
+            code,
+            list,
+            markdown,
+        } => explain(code.as_deref(), list, markdown),
         Command::Plan {
             domain,
             problem,

@@ -46,6 +46,7 @@
 //! assert_eq!(errors.domain[0].help.as_deref(), Some("did you mean `Earth`?"));
 //! ```
 pub mod ast;
+pub mod codes;
 pub mod diagnostic;
 mod fxhash;
 pub mod lexer;
