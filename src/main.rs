@@ -7,6 +7,8 @@ use clap::{Parser, Subcommand};
 
 use crate::output::{print_err, print_out};
 
+mod cli_output;
+
 /// The one way the binary writes: results to stdout ([`print_out`]), diagnostics to stderr
 /// ([`print_err`]); no `print!` elsewhere, because `print!` panics (exit 101) when the reader of
 /// stdout has gone away.
@@ -17,11 +19,40 @@ use crate::output::{print_err, print_out};
 /// message or a failure code would only break `set -o pipefail` scripts. Any other failure
 /// to write stdout (a full disk) loses results: it is reported, exit 2. A failing stderr is
 /// ignored, as there is nowhere left to say so.
+///
+/// Colour (`--color`) is decided once per stream, before the command runs ([`output::init`]),
+/// and added to diagnostics on the way out ([`cli_output::paint`]).
 mod output {
-    use std::io::Write;
+    use std::io::{IsTerminal, Write};
+    use std::sync::atomic::{AtomicBool, Ordering};
+
+    use crate::cli_output::{paint, ColorChoice};
+
+    static COLOUR_OUT: AtomicBool = AtomicBool::new(false);
+    static COLOUR_ERR: AtomicBool = AtomicBool::new(false);
+
+    /// Decides, for stdout and stderr each, whether its text is coloured.
+    pub fn init(choice: ColorChoice) {
+        let no_color = std::env::var_os("NO_COLOR");
+        let term = std::env::var_os("TERM");
+        let decide =
+            |terminal: bool| choice.enabled(terminal, no_color.as_deref(), term.as_deref());
+        COLOUR_OUT.store(decide(std::io::stdout().is_terminal()), Ordering::Relaxed);
+        COLOUR_ERR.store(decide(std::io::stderr().is_terminal()), Ordering::Relaxed);
+    }
+
+    /// `text`, painted when `colour` says so.
+    fn styled<'a>(text: &'a str, colour: &AtomicBool) -> std::borrow::Cow<'a, str> {
+        if colour.load(Ordering::Relaxed) {
+            paint(text).into()
+        } else {
+            text.into()
+        }
+    }
 
     /// Writes a result to stdout (see the module docs for a closed stdout).
     pub fn print_out(text: &str) {
+        let text = styled(text, &COLOUR_OUT);
         let mut o = std::io::stdout().lock();
         if let Err(e) = o.write_all(text.as_bytes()).and_then(|()| o.flush()) {
             stdout_failed(&e);
@@ -30,6 +61,7 @@ mod output {
 
     /// Writes a diagnostic to stderr.
     pub fn print_err(text: &str) {
+        let text = styled(text, &COLOUR_ERR);
         let _ = std::io::stderr().lock().write_all(text.as_bytes());
     }
 
@@ -56,6 +88,9 @@ static GLOBAL: mimalloc::MiMalloc = mimalloc::MiMalloc;
 struct Cli {
     #[command(subcommand)]
     command: Command,
+    /// Colour the diagnostics: auto, on a terminal unless NO_COLOR is set; always; never.
+    #[arg(long, global = true, value_enum, default_value_t = cli_output::ColorChoice::Auto)]
+    color: cli_output::ColorChoice,
 }
 
 /// Output format shared by every subcommand that prints a result.
@@ -214,7 +249,7 @@ enum Command {
         /// The problem file (.pdl).
         #[arg(long)]
         problem: std::path::PathBuf,
-        /// The plan (JSON).
+        /// The plan: keen's JSON, or PLATINUm's plan2tiga text (told apart by content).
         #[arg(long)]
         plan: std::path::PathBuf,
         /// Output format.
@@ -898,5 +933,7 @@ fn run(cli: Cli) -> ExitCode {
 }
 
 fn main() -> ExitCode {
-    run(Cli::parse())
+    let cli = Cli::parse();
+    output::init(cli.color);
+    run(cli)
 }
