@@ -148,17 +148,64 @@ pub fn load(domain: &Path, problem: &Path) -> Result<(Domain, Problem), String> 
     }
 }
 
-/// Loads a domain and problem ([`load`]) and a plan file (JSON); the message on error.
+/// Read a plan text in either form keen reads, told apart by content (a file's extension says
+/// nothing: PLATINUm names its plans `…_p`, `plan.txt`): keen's JSON is an object, so it opens
+/// with `{`; a plan2tiga text opens with `horizon`, `plan` or a comment, never with `{`.
+/// A plan2tiga plan's names are bound to the domain ([`planner::plan2tiga::bind_names`]).
+pub fn parse_plan(
+    text: &str,
+    domain: &Domain,
+    problem: &Problem,
+    path: &Path,
+) -> Result<Plan, String> {
+    let body = text.trim_start_matches('\u{feff}').trim_start();
+    if body.starts_with('{') {
+        return Plan::from_json(text).map_err(|e| format!("error: {}: {e}\n", path.display()));
+    }
+    let mut plan = planner::plan2tiga::parse(text)
+        .map_err(|e| format!("error: {}:{e} (read as plan2tiga text)\n", path.display()))?;
+    planner::plan2tiga::bind_names(&mut plan, domain, problem);
+    Ok(plan)
+}
+
+/// The one-line refusal of a plan whose recorded domain or problem name is not the one given:
+/// validating it would report the mismatch as a list of unrelated violations, or nothing at all
+/// when only the domain's name differs.
+fn check_names(plan: &Plan, d: &Domain, p: &Problem, path: &Path) -> Result<(), String> {
+    let differs =
+        |recorded: &Option<String>, given: &str| recorded.as_deref().is_some_and(|r| r != given);
+    if !differs(&plan.domain, &d.name) && !differs(&plan.problem, &p.name) {
+        return Ok(());
+    }
+    let shown = |x: &Option<String>| {
+        x.as_deref()
+            .map_or("(none)".to_string(), |s| format!("`{s}`"))
+    };
+    Err(format!(
+        "error: {} is a plan for domain {} and problem {}, not for the domain `{}` and problem `{}` given\n",
+        path.display(),
+        shown(&plan.domain),
+        shown(&plan.problem),
+        d.name,
+        p.name
+    ))
+}
+
+/// Loads a domain and problem ([`load`]) and a plan file (keen's JSON or plan2tiga text, see
+/// [`parse_plan`]); the message on error, also when the plan names another domain or problem.
 pub fn load_plan(
     domain: &Path,
     problem: &Path,
     plan: &Path,
 ) -> Result<(Domain, Problem, Plan), String> {
     let (d, p) = load(domain, problem)?;
-    let text = std::fs::read_to_string(plan)
-        .map_err(|e| format!("error: cannot read {}: {e}\n", plan.display()))?;
-    let plan = Plan::from_json(&text).map_err(|e| format!("error: {}: {e}\n", plan.display()))?;
-    Ok((d, p, plan))
+    let bytes =
+        std::fs::read(plan).map_err(|e| format!("error: cannot read {}: {e}\n", plan.display()))?;
+    let text = String::from_utf8(bytes)
+        .map_err(|e| format!("error: {}: not UTF-8 text ({e})\n", plan.display()))?;
+    let parsed = parse_plan(&text, &d, &p, plan)?;
+    check_names(&parsed, &d, &p, plan)?;
+    Ok((d, p, parsed))
 }
 
 /// `keen plan`: the pipeline ([`crate::pipeline`]), its report printed, its files written.
@@ -233,7 +280,7 @@ pub struct VerifyRequest {
     pub domain: PathBuf,
     /// Problem file.
     pub problem: PathBuf,
-    /// Plan file (JSON).
+    /// Plan file: keen's JSON or plan2tiga text ([`parse_plan`]).
     pub plan: PathBuf,
     /// Print JSON instead of text.
     pub json: bool,

@@ -15,14 +15,23 @@
 //! ```
 //!
 //! Meaning, as in plan2tiga's own `.xta` output: a timeline starts at the origin, each token
-//! starts where the previous one ends; the first interval is the token's **end** window
-//! (absolute), the second its **duration**. Tokens are `controllable` unless tagged
-//! `uncontrollable`; the tag `unallocated` is accepted and means controllable. Every token of the
-//! `observation` section is uncontrollable and nature's: its end is a contingent time point with
-//! a contingent link from the origin over its end window (DESIGN §4); its duration is kept in
-//! the token but is not a link. Token numbers are labels local to the file; references are
+//! starts where the previous one ends, in the order of the file; the first interval is the
+//! token's **end** window (absolute), the second its **duration**. Tokens are `controllable`
+//! unless tagged `uncontrollable`. Every token of the `observation` section is uncontrollable
+//! and nature's: its end is a contingent time point with a contingent link from the origin over
+//! its end window (DESIGN §4); its duration is kept in the token but is not a link. Token
+//! numbers are labels local to the file, and may be omitted (`token { … }`, the first
+//! examples): the token is then numbered by its place on its timeline, from 1. References are
 //! `timeline number`, and `0` in place of `timeline number` is the origin (a pseudo token whose
 //! start and end are both time 0). `#` starts a comment; `infty`, `inf`, `INF`, `+INF` are +∞.
+//! Keywords and relation names are case-insensitive (PLATINUm writes `MEETS`, `DURING`).
+//!
+//! A **gap entry** `unallocated N { [e1,e2] [d1,d2] }` (PLATINUm's `UnallocatedTokenDescription`;
+//! also `token N unallocated { … }` without a value) is a stretch of the timeline whose value is
+//! left open: a controllable token of value [`GAP_VALUE`], its duration `[0, +∞]` when omitted
+//! (plan2tiga puts no clock bound on it). The tag `unallocated` on a token with a value changes
+//! nothing. The plan follows PLATINUm's coverage rule (`complete_timelines: false`): a
+//! timeline's last token need not end at the horizon.
 //!
 //! Relations `A rel bounds B` (s, e: start, end; omitted bounds are `[0, +∞]`):
 //!
@@ -33,10 +42,13 @@
 //! | `end_before_start [l,u]`, `before [l,u]` | `B.s − A.e ∈ [l,u]` |
 //! | `end_before_end [l,u]` | `B.e − A.e ∈ [l,u]` |
 //! | `after [l,u]` | `A.s − B.e ∈ [l,u]` |
-//! | `meets` / `met_by` | `B.s − A.e = 0 / A.s − B.e = 0` |
+//! | `meets` / `met_by` (or `[0,0]`) | `B.s − A.e = 0 / A.s − B.e = 0` |
+//! | `starts_at` | `B.s − A.s = 0` |
 //! | `during [a,b] [c,d]` | `A.s − B.s ∈ [a,b], B.e − A.e ∈ [c,d]` |
 //! | `contains [a,b] [c,d]` | `B.s − A.s ∈ [a,b], A.e − B.e ∈ [c,d]` |
-//! | `equals` | `B.s − A.s = 0, B.e − A.e = 0` |
+//! | `starts_during [a,b] [c,d]` | `A.s − B.s ∈ [a,b], B.e − A.s ∈ [c,d]` |
+//! | `ends_during [a,b] [c,d]` | `A.e − B.s ∈ [a,b], B.e − A.e ∈ [c,d]` |
+//! | `equals` (or `[0,0] [0,0]`) | `B.s − A.s = 0, B.e − A.e = 0` |
 //!
 //! The export writes every relation as one of the four primitive `x_before_y` forms, and
 //! numbers tokens by their global [`TokenId`].
@@ -51,6 +63,11 @@ use crate::plan::{
     RequirementLink, TimePoint, TimePointId, Timeline, Token, TokenId, TokenRef, TokenRole,
 };
 use crate::time::{Bound, Interval};
+
+/// The value of a token read from a gap entry (`unallocated N { end [duration] }`): PLATINUm
+/// leaves the value of that stretch of the timeline unallocated; no domain declares it, so the
+/// validator reports such a token as a value the domain does not have.
+pub const GAP_VALUE: &str = "unallocated";
 
 /// An error in a plan2tiga text, with its 1-based line and column.
 #[derive(Debug, Error, PartialEq, Eq)]
@@ -298,13 +315,27 @@ fn timelines(lx: &mut Lexer, rels: &mut Vec<RawRelation>) -> Result<Vec<RawTimel
                 let mut tokens = Vec::new();
                 while !lx.is_punct('}') {
                     let (line, col) = (lx.toks[lx.pos].1, lx.toks[lx.pos].2);
-                    lx.keyword("token")?;
-                    let number = lx.integer("a token number")?;
+                    // `unallocated N { … }` is PLATINUm's gap entry (UnallocatedTokenDescription).
+                    let mut gap = lx.is_keyword("unallocated");
+                    if gap {
+                        lx.next();
+                    } else if lx.is_keyword("token") {
+                        lx.next();
+                    } else {
+                        return lx.err("`token`, `unallocated` or `}`");
+                    }
+                    // The first examples number tokens by their place on the timeline.
+                    let number = if matches!(lx.peek(), Tok::Number(_)) {
+                        lx.integer("a token number")?
+                    } else {
+                        tokens.len() as i64 + 1
+                    };
                     let mut uncontrollable = false;
                     while let Tok::Ident(flag) = lx.peek().clone() {
                         match flag.as_str() {
                             "uncontrollable" => uncontrollable = true,
-                            "controllable" | "unallocated" => {}
+                            "controllable" => {}
+                            "unallocated" => gap = true,
                             _ => {
                                 return lx
                                     .err("`uncontrollable`, `controllable`, `unallocated` or `{`")
@@ -313,9 +344,13 @@ fn timelines(lx: &mut Lexer, rels: &mut Vec<RawRelation>) -> Result<Vec<RawTimel
                         lx.next();
                     }
                     lx.punct('{')?;
-                    let value = lx.ident("a value name")?;
+                    let value = if gap && lx.is_punct('[') {
+                        None
+                    } else {
+                        Some(lx.ident("a value name")?)
+                    };
                     let mut args = Vec::new();
-                    if lx.is_punct('(') {
+                    if value.is_some() && lx.is_punct('(') {
                         lx.next();
                         while !lx.is_punct(')') {
                             match lx.next() {
@@ -334,8 +369,15 @@ fn timelines(lx: &mut Lexer, rels: &mut Vec<RawRelation>) -> Result<Vec<RawTimel
                         lx.next();
                     }
                     let end = lx.interval()?;
-                    let duration = lx.interval()?;
+                    // plan2tiga bounds a gap's duration only when one is given (the `.xta`
+                    // of `sample-plan` has no clock bound for `unallocated 6 { [230,250] }`).
+                    let duration = if value.is_none() && !lx.is_punct('[') {
+                        Interval::NON_NEGATIVE
+                    } else {
+                        lx.interval()?
+                    };
                     lx.punct('}')?;
+                    let value = value.unwrap_or_else(|| GAP_VALUE.to_string());
                     tokens.push(RawToken {
                         number,
                         line,
@@ -431,11 +473,25 @@ fn relation_semantics(name: &str, bounds: &[Interval]) -> Result<Vec<Prim>, Stri
             )),
         }
     };
-    let none = |b: &[Interval]| -> Result<(), String> {
-        if b.is_empty() {
-            Ok(())
-        } else {
-            Err(format!("relation `{name}` takes no interval"))
+    // PLATINUm writes `MEETS [0, 0]` (the bounds of its temporal relation, which for meets,
+    // met-by and equals are fixed at 0): a written `[0, 0]` says nothing more, any other
+    // interval would contradict the relation's name.
+    let zero = |b: &[Interval], most: usize| -> Result<(), String> {
+        if b.len() > most {
+            return Err(format!(
+                "relation `{name}` takes at most {most} interval{}, got {}",
+                if most == 1 { "" } else { "s" },
+                b.len()
+            ));
+        }
+        match b.iter().find(|i| **i != Interval::ZERO) {
+            None => Ok(()),
+            Some(i) => Err(format!(
+                "relation `{name}` fixes its distance at [0, 0], got [{}, {}] (a distance in an \
+                 interval is `before`, `start_before_start`, …)",
+                plan2tiga_bound(i.lb),
+                plan2tiga_bound(i.ub)
+            )),
         }
     };
     // (reversed, point of A, point of B, bounds): not reversed means B.p − A.q.
@@ -446,12 +502,16 @@ fn relation_semantics(name: &str, bounds: &[Interval]) -> Result<Vec<Prim>, Stri
         "end_before_end" => vec![(false, E, E, one(bounds)?)],
         "after" => vec![(true, S, E, one(bounds)?)],
         "meets" => {
-            none(bounds)?;
+            zero(bounds, 1)?;
             vec![(false, E, S, Interval::ZERO)]
         }
         "met_by" => {
-            none(bounds)?;
+            zero(bounds, 1)?;
             vec![(true, S, E, Interval::ZERO)]
+        }
+        "starts_at" => {
+            zero(bounds, 1)?;
+            vec![(false, S, S, Interval::ZERO)]
         }
         "during" => {
             let (a, b) = two(bounds)?;
@@ -461,14 +521,27 @@ fn relation_semantics(name: &str, bounds: &[Interval]) -> Result<Vec<Prim>, Stri
             let (a, b) = two(bounds)?;
             vec![(false, S, S, a), (true, E, E, b)]
         }
+        // As PLATINUm's protocol writes them (StartsDuring/EndsDuringRelationProtocolDescriptor):
+        // `A starts_during [a,b] [c,d] B` is `B start_before_start [a,b] A` and
+        // `A start_before_end [c,d] B`; `A ends_during [a,b] [c,d] B` is
+        // `B start_before_end [a,b] A` and `A end_before_end [c,d] B`.
+        "starts_during" => {
+            let (a, b) = two(bounds)?;
+            vec![(true, S, S, a), (false, S, E, b)]
+        }
+        "ends_during" => {
+            let (a, b) = two(bounds)?;
+            vec![(true, E, S, a), (false, E, E, b)]
+        }
         "equals" => {
-            none(bounds)?;
+            zero(bounds, 2)?;
             vec![(false, S, S, Interval::ZERO), (false, E, E, Interval::ZERO)]
         }
         _ => {
             return Err(format!(
                 "unknown relation `{name}` (known: start_before_start, starts_before, start_before_end, \
-                 end_before_start, before, end_before_end, after, meets, met_by, during, contains, equals)"
+                 end_before_start, before, end_before_end, after, meets, met_by, starts_at, during, contains, \
+                 starts_during, ends_during, equals)"
             ))
         }
     })
@@ -504,6 +577,9 @@ pub fn parse(text: &str) -> Result<Plan, ParseError> {
             .unwrap_or(0)
     });
     let mut plan = Plan::new(0, horizon);
+    // PLATINUm writes these plans, under its rule: a timeline's tail is open (the last token
+    // need not end at the horizon).
+    plan.complete_timelines = false;
     let mut index: HashMap<(String, i64), TokenId> = HashMap::new();
     let mut next_id = 0u32;
     for (external, raw) in planned
@@ -654,6 +730,97 @@ pub fn parse(text: &str) -> Result<Plan, ParseError> {
         }
     }
     Ok(plan)
+}
+
+/// Give the names of a plan read from plan2tiga text the domain's meaning, where the text
+/// leaves it implicit, as PLATINUm writes them:
+/// - a timeline is named by its component (`SolutionPlan.generatePlanDescriptor` writes
+///   the component's timeline name, which is the component's, one timeline per component), or
+///   `component_timeline` (what [`export`] writes for a component with several timelines);
+/// - a value's parameters are appended to its name with `-` (`TokenProtocolDescriptor.export`:
+///   `Deliver-Room1-Patient2`), when the whole name is not a value of the component.
+///
+/// - the text does not say which tokens are the problem's facts (keen's JSON does, by role):
+///   each `<fact>` of the problem is the first token of its timeline, in order, with its value
+///   and a start window that meets the fact's, not yet taken by another fact. The validator
+///   still checks that token against the fact (value, parameters, windows), so a wrong choice
+///   can only be refused, never make a plan valid that breaks the problem.
+///
+/// A name that matches nothing, or more than one thing, is left as it is: the validator then
+/// reports it.
+pub fn bind_names(
+    plan: &mut Plan,
+    domain: &domain_lang::model::Domain,
+    problem: &domain_lang::model::Problem,
+) {
+    for tl in &mut plan.timelines {
+        let mut found = domain.timelines.iter_enumerated().filter(|(_, t)| {
+            let comp = &domain.components[t.component];
+            (comp.name == tl.component && comp.timelines.len() == 1)
+                || format!("{}_{}", comp.name, t.name) == tl.component
+        });
+        let (Some((id, t)), None) = (found.next(), found.next()) else {
+            continue;
+        };
+        tl.component = domain.components[t.component].name.clone();
+        tl.name = t.name.clone();
+        let ty = &domain.component_types[domain.timeline_type(id)];
+        let values: Vec<_> = ty.values.iter().map(|&v| &domain.values[v]).collect();
+        for tok in &mut tl.tokens {
+            if !tok.parameters.is_empty() || values.iter().any(|v| v.name == tok.value) {
+                continue;
+            }
+            let whole = tok.value.clone();
+            let mut parts = whole.split('-');
+            let head = parts.next().unwrap_or_default();
+            let args: Vec<&str> = parts.collect();
+            if args.is_empty() || args.iter().any(|a| a.is_empty()) {
+                continue;
+            }
+            if values
+                .iter()
+                .any(|v| v.name == head && v.params.len() == args.len())
+            {
+                tok.value = head.to_string();
+                tok.parameters = args
+                    .iter()
+                    .map(|a| {
+                        a.parse::<i64>()
+                            .map(ParamValue::Int)
+                            .unwrap_or_else(|_| ParamValue::Sym(a.to_string()))
+                    })
+                    .collect();
+            }
+        }
+    }
+    for pt in problem
+        .tokens
+        .iter()
+        .filter(|pt| pt.kind == domain_lang::model::TokenKind::Fact)
+    {
+        let dt = &domain.timelines[pt.timeline];
+        let (comp, value) = (
+            &domain.components[dt.component].name,
+            &domain.values[pt.value].name,
+        );
+        let Some(tl) = plan
+            .timelines
+            .iter_mut()
+            .find(|t| !t.external && &t.component == comp && t.name == dt.name)
+        else {
+            continue;
+        };
+        // A plan2tiga plan's origin is time 0, as the problem's windows are absolute.
+        let start = pt.window.start;
+        if let Some(tok) = tl.tokens.iter_mut().find(|t| {
+            t.role == TokenRole::Planned
+                && &t.value == value
+                && !t.start_window.intersect(&start).is_empty()
+        }) {
+            tok.role = TokenRole::Fact;
+            tok.label = Some(pt.label.clone());
+        }
+    }
 }
 
 fn add_point(plan: &mut Plan, name: String, contingent: bool) -> TimePointId {
