@@ -165,3 +165,122 @@ fn the_game_of_an_invalid_plan_is_not_run() {
         "{stdout}"
     );
 }
+
+/// The lines of a verify report that judge, without the times.
+fn verdicts(stdout: &str) -> Vec<String> {
+    stdout
+        .lines()
+        .filter(|l| !l.starts_with(' ') && !l.starts_with('('))
+        .map(|l| l.split(" (").next().unwrap_or(l).to_string())
+        .collect()
+}
+
+#[test]
+fn a_plan2tiga_text_is_read_by_its_content_with_the_verdicts_of_its_json() {
+    let (d, p, plan) = drill_radio();
+    let json_plan =
+        planner::plan::Plan::from_json(&std::fs::read_to_string(&plan).unwrap()).unwrap();
+    // As PLATINUm names its plans: no extension says what the file is.
+    let text_path = PathBuf::from(&plan).with_file_name("drill_radio_p");
+    let text = planner::plan2tiga::export(&json_plan).unwrap();
+    assert!(text.starts_with("horizon = "), "{text}");
+    std::fs::write(&text_path, &text).unwrap();
+    let text_path = text_path.to_str().unwrap();
+    for semantics in ["standard", "instantaneous"] {
+        let run = |file: &str| {
+            keen(&[
+                "verify",
+                "--domain",
+                &d,
+                "--problem",
+                &p,
+                "--plan",
+                file,
+                "--semantics",
+                semantics,
+            ])
+        };
+        let (jc, jout, jerr) = run(&plan);
+        let (tc, tout, terr) = run(text_path);
+        assert_eq!((tc, terr.as_str()), (jc, jerr.as_str()), "{tout}");
+        assert!(tout.starts_with("plan is valid\n"), "{tout}");
+        assert_eq!(verdicts(&tout), verdicts(&jout), "{tout}\n---\n{jout}");
+    }
+    // A JSON plan with leading blank lines is still JSON; a text that is neither says which
+    // form it was read as.
+    let spaced = PathBuf::from(&plan).with_file_name("spaced.txt");
+    std::fs::write(
+        &spaced,
+        format!("\n  {}", std::fs::read_to_string(&plan).unwrap()),
+    )
+    .unwrap();
+    let (code, _, stderr) = keen(&[
+        "verify",
+        "--domain",
+        &d,
+        "--problem",
+        &p,
+        "--plan",
+        spaced.to_str().unwrap(),
+        "--dc",
+        "native",
+    ]);
+    assert_eq!(code, 1, "{stderr}");
+    let junk = PathBuf::from(&plan).with_file_name("junk.json");
+    std::fs::write(
+        &junk,
+        "horizon = 10\nplan { timelines { Drill { token 1 } } }\n",
+    )
+    .unwrap();
+    let (code, _, stderr) = keen(&[
+        "verify",
+        "--domain",
+        &d,
+        "--problem",
+        &p,
+        "--plan",
+        junk.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 2, "{stderr}");
+    assert!(
+        stderr.contains("junk.json:2:36: expected `{`") && stderr.contains("plan2tiga"),
+        "{stderr}"
+    );
+}
+
+#[test]
+fn a_plan_for_another_domain_or_problem_is_refused_in_one_line_naming_both() {
+    let (d, p, plan) = drill_radio();
+    let mut v = json(&std::fs::read_to_string(&plan).unwrap());
+    assert_eq!(v["domain"], "DRILL_RADIO", "{v:#}");
+    assert_eq!(v["problem"], "DRILL_RADIO_1", "{v:#}");
+    for (field, other, rest) in [
+        ("domain", "SATELLITE", "problem `DRILL_RADIO_1`"),
+        ("problem", "DRILL_RADIO_2", "domain `DRILL_RADIO`"),
+    ] {
+        let original = v[field].clone();
+        v[field] = serde_json::Value::String(other.into());
+        let moved = PathBuf::from(&plan).with_file_name(format!("{field}.json"));
+        std::fs::write(&moved, v.to_string()).unwrap();
+        v[field] = original;
+        let (code, stdout, stderr) = keen(&[
+            "verify",
+            "--domain",
+            &d,
+            "--problem",
+            &p,
+            "--plan",
+            moved.to_str().unwrap(),
+        ]);
+        assert_eq!(code, 2, "{stdout}{stderr}");
+        assert_eq!(stdout, "");
+        assert_eq!(stderr.lines().count(), 1, "{stderr}");
+        assert!(
+            stderr.contains(&format!("`{other}`"))
+                && stderr.contains(rest)
+                && stderr
+                    .contains("not for the domain `DRILL_RADIO` and problem `DRILL_RADIO_1` given"),
+            "{stderr}"
+        );
+    }
+}
