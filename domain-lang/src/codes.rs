@@ -1121,7 +1121,7 @@ Fix: widen a window or relax a relation among those named."#,
     error(
         "E0410",
         "a cycle of zero-duration values with no way out",
-        r#"Values of minimum duration zero succeed each other in a cycle that has no transition
+        r#"Values whose duration is zero (`[0, 0]`) succeed each other in a cycle that has no transition
 to any other value: a timeline entering it can never advance in time.
 
 Example:
@@ -1131,7 +1131,7 @@ VALUE A() [0, 0] MEETS { B(); }
 VALUE B() [0, 0] MEETS { A(); }
 ```
 
-Fix: give one of the values a positive duration, or a successor outside the cycle."#,
+Fix: give one of the values a positive maximum duration, or a successor outside the cycle."#,
     ),
     error(
         "E0411",
@@ -1319,18 +1319,18 @@ blocks for the same trigger)."#,
     warning(
         "W0410",
         "a cycle of zero-duration values",
-        r#"Values of minimum duration zero succeed each other in a cycle, so a timeline may loop
-in it without time passing. The cycle has a way out (else it is E0410), but the planner may
-spend its search there.
+        r#"Values whose duration is zero (`[0, 0]`) succeed each other in a cycle, so a timeline
+may loop in it without time passing. The cycle has a way out (else it is E0410), but a plan
+may hold any number of its tokens at one instant.
 
 Example:
 
 ```ddl
-VALUE A() [0, 5] MEETS { B(); C(); }
-VALUE B() [0, 5] MEETS { A(); }
+VALUE A() [0, 0] MEETS { B(); Idle(); }
+VALUE B() [0, 0] MEETS { A(); }
 ```
 
-Fix: give one value of the cycle a positive minimum duration."#,
+Fix: give one value of the cycle a positive maximum duration, or break the cycle."#,
     ),
     warning(
         "W0412",
