@@ -45,6 +45,38 @@ impl ColorChoice {
     }
 }
 
+impl ColorChoice {
+    /// The `--color` of a command line, read before clap parses it, so that clap's own help
+    /// and usage errors follow the flag too; `Auto` when absent or not a valid value (clap
+    /// then reports it). Stops at `--`, after which nothing is a flag.
+    pub fn from_args(args: impl IntoIterator<Item = std::ffi::OsString>) -> ColorChoice {
+        use clap::ValueEnum;
+        let mut choice = ColorChoice::Auto;
+        let mut args = args.into_iter().skip(1);
+        while let Some(arg) = args.next() {
+            let value = match arg.to_str() {
+                Some("--") => break,
+                Some("--color") => args.next(),
+                Some(a) => a.strip_prefix("--color=").map(Into::into),
+                None => None,
+            };
+            if let Some(v) = value.as_ref().and_then(|v| v.to_str()) {
+                choice = ColorChoice::from_str(v, false).unwrap_or(ColorChoice::Auto);
+            }
+        }
+        choice
+    }
+
+    /// The same choice for clap's help and errors (clap reads `NO_COLOR` in its own auto).
+    pub fn for_clap(self) -> clap::ColorChoice {
+        match self {
+            ColorChoice::Auto => clap::ColorChoice::Auto,
+            ColorChoice::Always => clap::ColorChoice::Always,
+            ColorChoice::Never => clap::ColorChoice::Never,
+        }
+    }
+}
+
 const RESET: &str = "\x1b[0m";
 const BOLD: &str = "\x1b[1m";
 const RED: &str = "\x1b[1;31m";
@@ -203,6 +235,28 @@ mod tests {
         assert!(!a.enabled(true, None, Some(OsStr::new("dumb"))));
         assert!(ColorChoice::Always.enabled(false, Some(OsStr::new("1")), None));
         assert!(!ColorChoice::Never.enabled(true, None, None));
+    }
+
+    #[test]
+    fn the_flag_is_read_before_clap_parses() {
+        let read = |args: &[&str]| ColorChoice::from_args(args.iter().map(Into::into));
+        assert_eq!(read(&["keen", "check"]), ColorChoice::Auto);
+        assert_eq!(
+            read(&["keen", "--color", "never", "check"]),
+            ColorChoice::Never
+        );
+        assert_eq!(
+            read(&["keen", "check", "--color=always"]),
+            ColorChoice::Always
+        );
+        assert_eq!(
+            read(&["keen", "check", "--color", "blue"]),
+            ColorChoice::Auto
+        );
+        assert_eq!(
+            read(&["keen", "x", "--", "--color", "never"]),
+            ColorChoice::Auto
+        );
     }
 
     #[test]

@@ -198,3 +198,20 @@ fn every_subcommand_takes_color() {
         assert!(out.contains("--color <COLOR>"), "keen {sub} --help: {out}");
     }
 }
+
+#[test]
+fn usage_errors_and_help_follow_the_flag_too() {
+    // clap writes these before keen's own code runs: the flag is read ahead of parsing.
+    let (code, out) = keen_env(&["plan", "--bogus", "--color", "always"], None);
+    assert_eq!(code, 2, "{out}");
+    assert!(out.contains('\x1b'), "{out:?}");
+    let (_, out) = keen_env(&["plan", "--bogus", "--color", "never"], None);
+    assert!(!out.contains('\x1b'), "{out:?}");
+    let Some(out) = keen_on_a_terminal(&["--color", "never", "plan", "--bogus"], None) else {
+        return;
+    };
+    assert!(out.contains("unexpected argument"), "{out:?}");
+    assert!(!out.contains('\x1b'), "{out:?}");
+    let out = keen_on_a_terminal(&["plan", "--bogus"], None).unwrap();
+    assert!(out.contains('\x1b'), "auto on a terminal: {out:?}");
+}
