@@ -317,13 +317,10 @@ fn timelines(lx: &mut Lexer, rels: &mut Vec<RawRelation>) -> Result<Vec<RawTimel
                     let (line, col) = (lx.toks[lx.pos].1, lx.toks[lx.pos].2);
                     // `unallocated N { … }` is PLATINUm's gap entry (UnallocatedTokenDescription).
                     let mut gap = lx.is_keyword("unallocated");
-                    if gap {
-                        lx.next();
-                    } else if lx.is_keyword("token") {
-                        lx.next();
-                    } else {
+                    if !gap && !lx.is_keyword("token") {
                         return lx.err("`token`, `unallocated` or `}`");
                     }
+                    lx.next();
                     // The first examples number tokens by their place on the timeline.
                     let number = if matches!(lx.peek(), Tok::Number(_)) {
                         lx.integer("a token number")?
