@@ -442,6 +442,58 @@ fn token_ref(lx: &mut Lexer) -> Result<RawRef, ParseError> {
     }
 }
 
+/// PLATINUm's first exporter (2016) listed a timeline's tokens sorted by their earliest start,
+/// which is not their sequence when windows are wide, and wrote the sequence as `MEETS`
+/// relations between the tokens of the timeline (later versions leave those out and list the
+/// tokens in sequence). When a timeline's meets chain its tokens (each token meets at most one
+/// and is met by at most one, no cycle), the chains give the order, each chain placed where
+/// its first token is listed; otherwise the file's order stands and contradicting meets make
+/// the network inconsistent, which the validator reports.
+fn order_by_meets(tl: &mut RawTimeline, rels: &[RawRelation]) {
+    let n = tl.tokens.len();
+    let pos: HashMap<i64, usize> = tl
+        .tokens
+        .iter()
+        .enumerate()
+        .map(|(i, t)| (t.number, i))
+        .collect();
+    let on_tl = |r: &RawRef| match &r.target {
+        Some((name, k)) if *name == tl.name => pos.get(k).copied(),
+        _ => None,
+    };
+    let (mut next, mut prev) = (vec![None; n], vec![None; n]);
+    for r in rels {
+        let norm = r.name.to_ascii_lowercase();
+        let (Some(x), Some(y)) = (on_tl(&r.from), on_tl(&r.to)) else {
+            continue;
+        };
+        let (a, b) = match norm.as_str() {
+            "meets" => (x, y),
+            "met_by" => (y, x),
+            _ => continue,
+        };
+        let clash = |slot: Option<usize>, v: usize| slot.is_some_and(|s| s != v);
+        if a == b || clash(next[a], b) || clash(prev[b], a) {
+            return;
+        }
+        next[a] = Some(b);
+        prev[b] = Some(a);
+    }
+    let mut order = Vec::with_capacity(n);
+    for head in (0..n).filter(|&i| prev[i].is_none()) {
+        let mut at = Some(head);
+        while let Some(i) = at {
+            order.push(i);
+            at = next[i];
+        }
+    }
+    if order.len() != n {
+        return; // a cycle of meets: no sequence to read
+    }
+    let mut slots: Vec<Option<RawToken>> = tl.tokens.drain(..).map(Some).collect();
+    tl.tokens = order.into_iter().filter_map(|i| slots[i].take()).collect();
+}
+
 /// The primitive constraints of a named relation: `(from point, to point, bounds)` meaning
 /// `to_token.to_point − from_token.from_point ∈ bounds`, where `false` marks A→B and `true` B→A.
 type Prim = (bool, Endpoint, Endpoint, Interval);
@@ -555,7 +607,7 @@ pub fn parse(text: &str) -> Result<Plan, ParseError> {
     }
     let mut rels = Vec::new();
     lx.keyword("plan")?;
-    let planned = timelines(&mut lx, &mut rels)?;
+    let mut planned = timelines(&mut lx, &mut rels)?;
     let mut observed = Vec::new();
     if lx.is_keyword("observation") {
         lx.next();
@@ -563,6 +615,9 @@ pub fn parse(text: &str) -> Result<Plan, ParseError> {
     }
     if *lx.peek() != Tok::Eof {
         return lx.err("`observation` or end of file");
+    }
+    for tl in &mut planned {
+        order_by_meets(tl, &rels);
     }
     let horizon = horizon.unwrap_or_else(|| {
         planned

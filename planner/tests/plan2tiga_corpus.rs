@@ -290,3 +290,24 @@ fn platinum_names_bind_to_the_domain() {
         .count();
     assert_eq!(facts, 3, "the three facts of planned timelines");
 }
+
+#[test]
+fn meets_between_a_timelines_tokens_give_their_order() {
+    let p = read_data("listed_by_earliest_start.p2t");
+    let order: Vec<&str> = p.timelines[0]
+        .tokens
+        .iter()
+        .map(|t| t.label.as_deref().unwrap())
+        .collect();
+    assert_eq!(order, ["1", "2", "5"]);
+    let t = &p.timelines[0].tokens;
+    assert!(t[1].start == t[0].end && t[2].start == t[1].end);
+    assert_eq!(t[0].start_window, Interval::ZERO);
+    // Meets that do not chain (a token meeting two) leave the file's order.
+    let forked = data("listed_by_earliest_start.p2t").replace(
+        "Rover 2 MEETS [0, 0]  Rover 5",
+        "Rover 1 MEETS [0, 0]  Rover 5",
+    );
+    let q = plan2tiga::parse(&forked).unwrap();
+    assert_eq!(q.timelines[0].tokens[0].label.as_deref(), Some("5"));
+}
