@@ -291,23 +291,24 @@ fn input_errors_and_limits_have_their_exit_codes() {
     assert!(stdout.contains("no plan found within limits"));
 }
 
+/// The corpus's resource domain, unchanged: planned, validated and DC by both routes (it was
+/// refused before resources were supported).
 #[test]
-fn resources_are_rejected_clearly() {
+fn the_corpus_resource_domain_plans() {
     let Some(corpus) = corpus("ddl3") else {
         return;
     };
-    let (code, _, stderr) = keen(&[
+    let (code, stdout, stderr) = keen(&[
         "plan",
         "--domain",
         corpus.join("ddl3__test.ddl").to_str().unwrap(),
         "--problem",
         corpus.join("ddl3__test.pdl").to_str().unwrap(),
     ]);
-    assert_eq!(code, 2, "{stderr}");
-    assert!(
-        stderr.contains("not supported yet") && stderr.contains("RenewableResource"),
-        "{stderr}"
-    );
+    assert_eq!(code, 0, "{stdout}\n{stderr}");
+    assert!(stdout.contains("valid (independent validator)"), "{stdout}");
+    assert!(stdout.contains("agrees with the native check"), "{stdout}");
+    assert!(!stderr.contains("not supported"), "{stderr}");
 }
 
 #[test]
