@@ -278,7 +278,8 @@ fn the_exported_model_loads_back_with_its_levels() {
 }
 
 /// The bundled resource rover instances, planned: the battery's consumption that the planner
-/// ties to the camera's token by `EQUALS` is merged into that token's point (the power bus's
+/// ties to the camera's token by `EQUALS` is that token's point (in the plan, or merged by the
+/// encoding) (the power bus's
 /// uses only contain the camera's and the radio's tokens, so they keep points of their own),
 /// no effect point in either semantics (the controller's events only), the game wins as the
 /// native check does, and the strategy controller, which executes the merged points with
@@ -299,9 +300,24 @@ fn planned_resource_rovers_merge_the_activities_into_their_tokens() {
             planner::validate::validate(&d, &p, &plan).is_valid(),
             "{inst}"
         );
+        // The planner already makes the consumption's start the camera token's point (a
+        // resource activity's point tied by [0, 0] is that point in the plan); what it leaves
+        // apart, the encoding merges.
+        let lane_points: std::collections::HashSet<_> = plan
+            .timelines
+            .iter()
+            .filter(|t| t.resource.is_none())
+            .flat_map(|t| t.tokens.iter().flat_map(|k| [k.start, k.end]))
+            .collect();
+        let battery_on_lanes = plan
+            .timelines
+            .iter()
+            .filter(|t| t.component == "Battery")
+            .flat_map(|t| &t.tokens)
+            .all(|k| lane_points.contains(&k.start));
         for sem in [Semantics::Standard, Semantics::InstantaneousReaction] {
             let g = GameNet::from_plan(&plan, &d, sem).unwrap();
-            assert!(!g.merged.is_empty(), "{inst}");
+            assert!(battery_on_lanes || !g.merged.is_empty(), "{inst}");
             let xta = g.to_model().unwrap().xta;
             assert!(!xta.contains("process L_fx"), "{inst} {sem}");
             assert!(xta.contains("lvl_Battery"), "{inst}");
