@@ -150,12 +150,9 @@ pub(super) fn flaw<D: Distances>(
         }
     } else {
         for (i, a) in acts.iter().enumerate() {
-            let fixes = match a.kind {
-                ActivityKind::Consumption => underflow(levels, acts, i, dist, may_add),
-                ActivityKind::Production => overflow(levels, acts, i, dist, may_add),
-                ActivityKind::Requirement => None,
-            };
-            flaws.extend(fixes);
+            if a.kind != ActivityKind::Requirement {
+                flaws.extend(level_flaw(levels, acts, i, dist, may_add));
+            }
         }
     }
     // Fail first; then the smallest; ties keep the first found (deterministic).
@@ -291,128 +288,85 @@ fn raise(a: &Activity, by: i64) -> Option<Fix> {
     })
 }
 
-/// The resolvers of consumption `i` when its lowest level may fall below the minimum.
-fn underflow<D: Distances>(
+/// The resolvers of consumable activity `i` when the level at its event may leave the bounds:
+/// below the minimum at a consumption, above the maximum at a production. The activities of
+/// `i`'s kind *push* the level that way, the others *pull* it back: the worst level counts the
+/// pushing ones that may come at or before `i`'s event (`i` too: events of one instant apply
+/// together) at their largest amount, and the pulling ones that come at or before it in every
+/// schedule at their smallest. Resolvers, in this order: narrow an open amount of a counted
+/// activity; move a pulling activity at or before the event, or a pushing one strictly after
+/// it; add a pulling activity before it.
+fn level_flaw<D: Distances>(
     levels: Levels,
     acts: &[Activity],
     i: usize,
     dist: &D,
     may_add: Addable,
 ) -> Option<(Vec<Fix>, i64)> {
-    let c = &acts[i];
-    let at = c.event();
+    let flawed = &acts[i];
+    let push = flawed.kind;
+    let at = flawed.event();
     let may_before = |a: &Activity| dist.d(a.event(), at).is_none_or(|v| v >= 0);
+    let counted = |a: &Activity| {
+        if a.kind == push {
+            may_before(a)
+        } else {
+            always_le(dist, a.event(), at)
+        }
+    };
     let mut level = levels.initial;
-    for a in acts {
+    for a in acts.iter().filter(|a| counted(a)) {
+        let worst = if a.kind == push { a.hi } else { a.lo };
         match a.kind {
-            ActivityKind::Production if always_le(dist, a.event(), at) => level += a.lo,
-            // At or before `c`'s instant (`c` too: events of one instant apply together).
-            ActivityKind::Consumption if may_before(a) => level -= a.hi,
-            _ => {}
+            ActivityKind::Production => level += worst,
+            _ => level -= worst,
         }
     }
-    let deficit = levels.min - level;
-    if deficit <= 0 {
+    let size = match push {
+        ActivityKind::Consumption => levels.min - level,
+        _ => level - levels.max,
+    };
+    if size <= 0 {
         return None;
     }
-    let mut fixes = Vec::new();
-    for a in acts {
-        let counted = match a.kind {
-            ActivityKind::Production => always_le(dist, a.event(), at),
-            ActivityKind::Consumption => may_before(a),
-            ActivityKind::Requirement => false,
-        };
-        if counted {
-            fixes.extend(match a.kind {
-                ActivityKind::Production => raise(a, deficit),
-                _ => lower(a, deficit),
-            });
-        }
-    }
+    let end = |a: &Activity| a.kind == ActivityKind::Production;
+    let mut fixes: Vec<Fix> = acts
+        .iter()
+        .filter(|a| counted(a))
+        .filter_map(|a| {
+            if a.kind == push {
+                lower(a, size)
+            } else {
+                raise(a, size)
+            }
+        })
+        .collect();
     for a in acts {
         let e = a.event();
-        match a.kind {
-            ActivityKind::Production if !always_le(dist, e, at) && can_order(dist, e, at, 0) => {
-                fixes.push(order(a.tok, true, c.tok, false, 0));
-            }
-            ActivityKind::Consumption
-                if a.tok != c.tok && may_before(a) && can_order(dist, at, e, 1) =>
-            {
-                fixes.push(order(c.tok, false, a.tok, false, 1));
-            }
-            _ => {}
+        if a.kind != push && !always_le(dist, e, at) && can_order(dist, e, at, 0) {
+            fixes.push(order(a.tok, end(a), flawed.tok, end(flawed), 0));
+        } else if a.kind == push
+            && a.tok != flawed.tok
+            && may_before(a)
+            && can_order(dist, at, e, 1)
+        {
+            fixes.push(order(flawed.tok, end(flawed), a.tok, end(a), 1));
         }
     }
     // One activity may not cover it all: the flaw is found again, and another added.
-    if may_add.production && levels.max > levels.min {
+    let (pull, addable) = match push {
+        ActivityKind::Consumption => (ActivityKind::Production, may_add.production),
+        _ => (ActivityKind::Consumption, may_add.consumption),
+    };
+    if addable && levels.max > levels.min {
         fixes.push(Fix::Add {
-            kind: ActivityKind::Production,
-            before: c.tok,
-            before_end: false,
-            least: deficit.min(levels.max - levels.min),
+            kind: pull,
+            before: flawed.tok,
+            before_end: end(flawed),
+            least: size.min(levels.max - levels.min),
         });
     }
-    Some((fixes, deficit))
-}
-
-/// The resolvers of production `i` when its highest level may rise above the maximum.
-fn overflow<D: Distances>(
-    levels: Levels,
-    acts: &[Activity],
-    i: usize,
-    dist: &D,
-    may_add: Addable,
-) -> Option<(Vec<Fix>, i64)> {
-    let p = &acts[i];
-    let at = p.event();
-    let may_before = |a: &Activity| dist.d(a.event(), at).is_none_or(|v| v >= 0);
-    let mut level = levels.initial;
-    for a in acts {
-        match a.kind {
-            ActivityKind::Production if a.tok == p.tok || may_before(a) => level += a.hi,
-            ActivityKind::Consumption if always_le(dist, a.event(), at) => level -= a.lo,
-            _ => {}
-        }
-    }
-    let excess = level - levels.max;
-    if excess <= 0 {
-        return None;
-    }
-    let mut fixes = Vec::new();
-    for a in acts {
-        match a.kind {
-            ActivityKind::Production if a.tok == p.tok || may_before(a) => {
-                fixes.extend(lower(a, excess));
-            }
-            ActivityKind::Consumption if always_le(dist, a.event(), at) => {
-                fixes.extend(raise(a, excess));
-            }
-            _ => {}
-        }
-    }
-    for a in acts {
-        let e = a.event();
-        match a.kind {
-            ActivityKind::Consumption if !always_le(dist, e, at) && can_order(dist, e, at, 0) => {
-                fixes.push(order(a.tok, false, p.tok, true, 0));
-            }
-            ActivityKind::Production
-                if a.tok != p.tok && may_before(a) && can_order(dist, at, e, 1) =>
-            {
-                fixes.push(order(p.tok, true, a.tok, true, 1));
-            }
-            _ => {}
-        }
-    }
-    if may_add.consumption && levels.max > levels.min {
-        fixes.push(Fix::Add {
-            kind: ActivityKind::Consumption,
-            before: p.tok,
-            before_end: true,
-            least: excess.min(levels.max - levels.min),
-        });
-    }
-    Some((fixes, excess))
+    Some((fixes, size))
 }
 
 fn order(a: u32, a_end: bool, b: u32, b_end: bool, gap: i64) -> Fix {
