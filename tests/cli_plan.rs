@@ -425,3 +425,34 @@ fn the_semantics_decides_the_plan_and_every_report_names_it() {
         }
     }
 }
+
+/// A contingent duration with lower bound 0 under instantaneous reaction is decided by Morris
+/// (RUL⁻'s rules do not hold there), and the native line names the algorithm that decided.
+#[test]
+fn the_native_line_names_the_algorithm_that_decided() {
+    let d = tmp("zero.ddl");
+    let p = tmp("zero.pdl");
+    std::fs::write(
+        &d,
+        "DOMAIN Z {
+  TEMPORAL_MODULE tm = [0, 100], 100;
+  COMP_TYPE SingletonStateVariable ArmT (Idle(), Go()) {
+    VALUE Idle() [1, +INF] MEETS { Go(); }
+    VALUE <u> Go() [0, 5] MEETS { Idle(); } }
+  COMPONENT Arm {FLEXIBLE arm(primitive)} : ArmT;
+}",
+    )
+    .unwrap();
+    std::fs::write(
+        &p,
+        "PROBLEM ZP (DOMAIN Z) { g1 <goal> Arm.arm.Go() AT [0, 10] [0, 20] [0, 5]; }",
+    )
+    .unwrap();
+    let (d, p) = (d.to_str().unwrap(), p.to_str().unwrap());
+    for (semantics, by) in [("instantaneous", "Morris 2014"), ("standard", "RUL⁻")] {
+        let (code, stdout, stderr) = plan(d, p, &["--semantics", semantics]);
+        assert_eq!(code, 0, "{stdout}{stderr}");
+        let line = format!("dynamically controllable ({by}, {semantics} semantics)");
+        assert!(stdout.contains(&line), "{line}\n{stdout}");
+    }
+}

@@ -1014,7 +1014,9 @@ fn native_stage(run: &mut Run<'_>, plan: &Plan) -> Result<bool, u8> {
             Ok(v) => NativeDcRecord {
                 dynamically_controllable: v.is_dc(),
                 bounded: true,
-                algorithm: Algorithm::Rul,
+                // RUL⁻ unless its rules do not hold there (lower bounds 0 with instantaneous
+                // reaction): then Morris decided, and the report says so.
+                algorithm: Algorithm::Rul.deciding(net, semantics),
                 semantics,
                 derived_edges: v.derived_edges,
                 explanation: v
@@ -1030,14 +1032,18 @@ fn native_stage(run: &mut Run<'_>, plan: &Plan) -> Result<bool, u8> {
         },
     };
     let dc = record.dynamically_controllable;
+    let by = match record.algorithm {
+        Algorithm::Rul => "RUL⁻",
+        Algorithm::Morris => "Morris 2014",
+    };
     let summary = match (&record.conflict, record.bounded) {
         // The validator passed before this stage: the plan is resource-safe in every schedule,
         // so a controller of its network is one of its resources too (the converse is the
         // game's to decide: `keen::vv::resource_agreement`).
         _ if dc && plan.timelines.iter().any(|t| t.resource.is_some()) => format!(
-            "dynamically controllable (RUL⁻, {semantics} semantics), with its resources (resource-safe in every schedule)"
+            "dynamically controllable ({by}, {semantics} semantics), with its resources (resource-safe in every schedule)"
         ),
-        _ if dc => format!("dynamically controllable (RUL⁻, {semantics} semantics)"),
+        _ if dc => format!("dynamically controllable ({by}, {semantics} semantics)"),
         (_, false) => "NOT dynamically controllable: a contingent duration is unbounded".into(),
         (Some(c), _) => format!(
             "NOT dynamically controllable: conflict cycle of value {} over {} link(s)",
