@@ -300,8 +300,7 @@ fn lower_bound_0_is_decided_in_both_semantics() {
 /// after it in the same instant.
 #[test]
 fn lower_bound_0_native_agrees_with_the_game() {
-    use planner::temporal::random::random_stnu;
-    use planner::temporal::Stnu;
+    use planner::temporal::random::{random_stnu, with_contingent_bounds};
     use rand::{Rng, SeedableRng};
     let opts = tga::game::SolveOptions {
         max_states: 200_000,
@@ -313,19 +312,8 @@ fn lower_bound_0_native_agrees_with_the_game() {
         let n = rng.gen_range(3..=5);
         let (k, m) = (rng.gen_range(1..=2), rng.gen_range(1..=4));
         let drawn = random_stnu(&mut rng, n, k, m, 4);
-        let mut net = Stnu::new();
-        for x in drawn.time_points() {
-            net.add_time_point(drawn.name(x)).unwrap();
-        }
-        for r in drawn.requirements() {
-            net.add_requirement(r.from, r.to, r.lower, r.upper).unwrap();
-        }
-        for c in drawn.contingents() {
-            let upper = c.upper.max(1);
-            net.add_contingent(c.activation, c.contingent, 0, upper)
-                .unwrap();
-            zero += 1;
-        }
+        let net = with_contingent_bounds(&drawn, |c| (0, c.upper.max(1))).unwrap();
+        zero += net.contingents().len();
         let a = keen::vv::compare_stnu(&net, keen::vv::Semantics::InstantaneousReaction, &opts)
             .unwrap();
         if a.game == tga::game::Verdict::Unknown {

@@ -2,7 +2,7 @@
 //! instantaneous reaction nature may end such a link at the instant it starts, and the
 //! controller may still react in that instant.
 
-use planner::temporal::random::random_stnu;
+use planner::temporal::random::{random_stnu, with_contingent_bounds};
 use planner::temporal::{
     check_with, dispatchable_with, read_text, simulate, Algorithm, NatureStrategy, Semantics, Stnu,
 };
@@ -103,18 +103,11 @@ fn dispatching_lower_bounds_0_never_fails() {
         let (k, m) = (rng.gen_range(1..=3), rng.gen_range(1..=6));
         let drawn = random_stnu(&mut rng, n, k, m, 6);
         // The same network with lower bounds 0 on most links.
-        let mut net = Stnu::new();
-        for x in drawn.time_points() {
-            net.add_time_point(drawn.name(x)).unwrap();
-        }
-        for r in drawn.requirements() {
-            net.add_requirement(r.from, r.to, r.lower, r.upper).unwrap();
-        }
-        for c in drawn.contingents() {
+        let net = with_contingent_bounds(&drawn, |c| {
             let lower = if rng.gen_bool(0.75) { 0 } else { c.lower };
-            net.add_contingent(c.activation, c.contingent, lower, c.upper.max(lower))
-                .unwrap();
-        }
+            (lower, c.upper.max(lower))
+        })
+        .unwrap();
         zero += net
             .contingents()
             .iter()

@@ -114,3 +114,24 @@ pub fn plan_stnu(rng: &mut impl Rng, n: usize, lanes: usize) -> Stnu {
     }
     net
 }
+
+/// `net` with each contingent link's bounds replaced by `bounds(link)` (its points and
+/// requirements as they are): random networks with lower bounds 0, say, from the generators
+/// above.
+pub fn with_contingent_bounds(
+    net: &Stnu,
+    mut bounds: impl FnMut(&super::ContingentLink) -> (i64, i64),
+) -> Result<Stnu, super::TemporalError> {
+    let mut out = Stnu::new();
+    for x in net.time_points() {
+        out.add_time_point(net.name(x))?;
+    }
+    for r in net.requirements() {
+        out.add_requirement(r.from, r.to, r.lower, r.upper)?;
+    }
+    for c in net.contingents() {
+        let (lower, upper) = bounds(c);
+        out.add_contingent(c.activation, c.contingent, lower, upper)?;
+    }
+    Ok(out)
+}
